@@ -1,0 +1,40 @@
+"""hbcont: harmonic balance, continuation, stability and power flow for nonlinear vibration.
+
+The public API (design.md section 4.4)::
+
+    import hbcont
+    branch = hbcont.trace("paper.toml", harmonics=7)
+    hbcont.save(branch, "out.h5"); same = hbcont.load("out.h5")
+    up = hbcont.sweep("paper.toml", direction="up", step=0.005)
+
+``import hbcont`` does not import matplotlib or h5py; ``save``/``load`` import
+h5py when called.
+"""
+__version__ = "0.1.0"
+
+from .branch import Branch, Table  # noqa: E402
+from .config import Config, load_config  # noqa: E402
+from .errors import ConvergenceError, InputError, Termination  # noqa: E402
+from .api import build_model, build_system, sweep, trace  # noqa: E402
+
+
+def save(branches, path, *, config_text=None, append=False):
+    """Write one branch or a list/dict of branches to HDF5 (atomically)."""
+    from .io.hdf5 import save as _save
+    return _save(branches, path, config_text=config_text, append=append)
+
+
+def load(path, name=None):
+    """Read a branch from an hbcont HDF5 file (see :func:`hbcont.io.hdf5.load`)."""
+    from .io.hdf5 import load as _load
+    return _load(path, name)
+
+
+def load_all(path):
+    """Read every branch of an hbcont HDF5 file as a dict name -> Branch."""
+    from .io.hdf5 import load_all as _load_all
+    return _load_all(path)
+
+
+__all__ = ["Branch", "Table", "Config", "load_config", "ConvergenceError", "InputError", "Termination",
+           "build_model", "build_system", "sweep", "trace", "save", "load", "load_all", "__version__"]

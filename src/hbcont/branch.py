@@ -1,0 +1,149 @@
+"""Result objects: a solution branch and its tables of special points.
+
+A :class:`Branch` is what every analysis returns (sweep, continuation,
+time-domain ramp, fold curve) and what :mod:`hbcont.io` stores.  Its array
+names are the HDF5 dataset names of ``docs/hdf5.md`` (design.md section 4.3).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+#: per-point arrays of a branch, in storage order (all optional but omega/coefficients)
+POINT_ARRAYS = ("amplitude", "peak", "E_k", "P_in", "P_a", "P_fluid", "balance",
+                "stable", "multipliers", "newton_iterations")
+
+
+class Table:
+    """Columns of equal length with attribute access (``folds.omega``)."""
+
+    def __init__(self, **columns):
+        lengths = {len(np.atleast_1d(v)) for v in columns.values()}
+        if len(lengths) > 1:
+            raise ValueError(f"table columns differ in length: { {k: len(v) for k, v in columns.items()} }")
+        self._columns = {k: np.atleast_1d(np.asarray(v)) for k, v in columns.items()}
+
+    @classmethod
+    def empty(cls, *names, dtypes=None):
+        dtypes = dtypes or {}
+        return cls(**{n: np.zeros(0, dtype=dtypes.get(n, float)) for n in names})
+
+    def __getattr__(self, name):
+        cols = self.__dict__.get("_columns", {})
+        if name in cols:
+            return cols[name]
+        raise AttributeError(name)
+
+    def __len__(self):
+        return len(next(iter(self._columns.values()))) if self._columns else 0
+
+    @property
+    def columns(self) -> dict:
+        return dict(self._columns)
+
+    def rows(self):
+        """Rows as dicts of Python scalars."""
+        names = list(self._columns)
+        for i in range(len(self)):
+            yield {n: self._columns[n][i].item() if hasattr(self._columns[n][i], "item")
+                   else self._columns[n][i] for n in names}
+
+    def __repr__(self):
+        return f"Table({', '.join(self._columns)}; {len(self)} rows)"
+
+
+def _folds_empty():
+    return Table.empty("omega", "amplitude", "index", "precision", dtypes={"index": int})
+
+
+def _bif_empty():
+    return Table.empty("omega", "amplitude", "index", "kind", dtypes={"index": int, "kind": object})
+
+
+def _jumps_empty():
+    return Table.empty("omega_before", "omega_after", "amplitude_before", "amplitude_after",
+                       "index", "cause", dtypes={"index": int, "cause": object})
+
+
+@dataclass
+class Branch:
+    """A one-parameter family of periodic solutions.
+
+    Attributes
+    ----------
+    name, kind : str
+        ``kind`` is ``"continuation"``, ``"sweep-up"``, ``"sweep-down"``, ...
+    omega : (n,) array
+        Nondimensional frequency Omega of each point.
+    coefficients : (n, m) array
+        Real harmonic coefficients of the unknowns, ``[a0, a1, b1, ..., aH, bH]``
+        per unknown coordinate (``u = a0 + sum a_k cos k Omega T + b_k sin k Omega T``).
+    arrays : dict
+        Per-point arrays named as in :data:`POINT_ARRAYS`; also attributes.
+    folds, bifurcations, jumps : Table
+        Special points (``jumps`` for naive sweeps).
+    attrs : dict
+        Scalars: harmonics, p, q, Omega0, power_scale, termination, message,
+        counters and the options used.
+    """
+
+    name: str
+    kind: str
+    omega: np.ndarray
+    coefficients: np.ndarray
+    arrays: dict = field(default_factory=dict)
+    folds: Table = field(default_factory=_folds_empty)
+    bifurcations: Table = field(default_factory=_bif_empty)
+    jumps: Table = field(default_factory=_jumps_empty)
+    attrs: dict = field(default_factory=dict)
+
+    def __getattr__(self, name):
+        arrays = self.__dict__.get("arrays", {})
+        if name in arrays:
+            return arrays[name]
+        if name in POINT_ARRAYS:
+            return None
+        raise AttributeError(name)
+
+    def __len__(self):
+        return int(np.size(self.omega))
+
+    @property
+    def termination(self) -> str:
+        return self.attrs.get("termination", "")
+
+    @property
+    def message(self) -> str:
+        return self.attrs.get("message", "")
+
+    @property
+    def success(self) -> bool:
+        return self.attrs.get("termination") in ("reached-end", "event")
+
+    def jump_region(self):
+        """Omega interval in which the branch has several solutions, or None.
+
+        It spans the located folds: ``(min fold Omega, max fold Omega)``.
+        """
+        if len(self.folds) < 2:
+            return None
+        return float(np.min(self.folds.omega)), float(np.max(self.folds.omega))
+
+    def summary(self) -> dict:
+        """Plain-data description used by ``hbcont info`` and the CLI summary."""
+        out = {"name": self.name, "kind": self.kind, "points": len(self),
+               "omega_range": [float(np.min(self.omega)), float(np.max(self.omega))] if len(self) else None}
+        out.update({k: v for k, v in self.attrs.items() if k in (
+            "harmonics", "p", "q", "termination", "message", "Omega0", "power_scale")})
+        if self.amplitude is not None and len(self):
+            i = int(np.argmax(self.amplitude))
+            out["max_amplitude"] = {"omega": float(self.omega[i]), "amplitude": float(self.amplitude[i])}
+        if self.balance is not None and len(self):
+            out["max_power_balance_error"] = float(np.max(np.abs(self.balance)))
+        out["folds"] = list(self.folds.rows())
+        out["jumps"] = list(self.jumps.rows())
+        out["bifurcations"] = list(self.bifurcations.rows())
+        jr = self.jump_region()
+        out["jump_region"] = list(jr) if jr else None
+        return out

@@ -1,0 +1,280 @@
+"""The ``hbcont`` command (design.md section 4.2).
+
+Exit status: 0 success, 2 bad input (one line on stderr, no traceback),
+1 numerical failure (what failed and where the partial result was saved),
+130 interrupted (SIGINT/SIGTERM; the partial result is saved first).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import signal
+import sys
+import time
+from pathlib import Path
+
+from .errors import ConvergenceError, InputError
+
+EXIT_OK, EXIT_FAILURE, EXIT_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
+
+
+class _UsageError(Exception):
+    """Bad command-line arguments (exit 2, one line)."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line instead of argparse's usage block
+        raise _UsageError(f"{message} (see `{self.prog} --help`)")
+
+
+class _StopFlag:
+    """Turns SIGINT/SIGTERM into a polite stop request polled by the solvers."""
+
+    def __init__(self):
+        self.signal = None
+
+    def __call__(self):
+        return self.signal is not None
+
+    def install(self):
+        def handler(signum, frame):
+            if self.signal is not None:  # second signal: give up at once
+                raise KeyboardInterrupt
+            self.signal = signum
+        for s in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(s, handler)
+        return self
+
+
+def _positive_float(text):
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not v > 0:
+        raise argparse.ArgumentTypeError(f"{text!r} must be > 0")
+    return v
+
+
+def _harmonics(text):
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if not 1 <= v <= 100:
+        raise argparse.ArgumentTypeError(f"{text!r} must be an integer from 1 to 100")
+    return v
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="hbcont", description="Harmonic balance + continuation + stability + power flow.")
+    sub = p.add_subparsers(dest="command", parser_class=_Parser)
+
+    def common(sp, out_required=True):
+        sp.add_argument("config", help="TOML config file")
+        sp.add_argument("-o", "--output", required=out_required, help="output HDF5 file")
+        sp.add_argument("--harmonics", type=_harmonics, help="number of harmonics H")
+        sp.add_argument("--omega-min", type=_positive_float, help="lowest Omega")
+        sp.add_argument("--omega-max", type=_positive_float, help="highest Omega")
+        sp.add_argument("--name", help="branch name in the file")
+
+    t = sub.add_parser("trace", help="the response curve from omega_min to omega_max")
+    common(t)
+    t.add_argument("--no-stability", action="store_true", help="skip stability")
+
+    s = sub.add_parser("sweep", help="naive up or down frequency sweep (the paper's method)")
+    common(s)
+    s.add_argument("--direction", choices=("up", "down"), required=True)
+    s.add_argument("--step", type=_positive_float, help="frequency step (default analysis.sweep_step)")
+
+    r = sub.add_parser("run", help="trace a config end to end: HDF5 file, PNG figure and a summary")
+    r.add_argument("config", help="TOML config file")
+    r.add_argument("-o", "--output-dir", default="results", help="output folder (default: results)")
+
+    i = sub.add_parser("info", help="describe an hbcont HDF5 file")
+    i.add_argument("file")
+    i.add_argument("--json", action="store_true", help="machine-readable output")
+
+    pl = sub.add_parser("plot", help="plot the branches of an HDF5 file")
+    pl.add_argument("file")
+    pl.add_argument("-o", "--output", required=True, help="figure file (PNG, PDF, SVG)")
+    pl.add_argument("--quantity", choices=("amplitude", "peak", "E_k", "P_in", "P_a"), default="amplitude")
+    pl.add_argument("--db", action="store_true", help="decibels (powers re 1e-12 W)")
+    pl.add_argument("--branch", action="append", help="only these branches (repeatable)")
+    return p
+
+
+# ------------------------------------------------------------------ commands
+
+
+def _save_partial(branch, output, config_text=None):
+    from .io.hdf5 import save
+    save(branch, output, config_text=config_text, append=True)
+    return output
+
+
+def _run_branch(compute, output, stop: _StopFlag, label: str):
+    """Run ``compute(should_stop)``; save the branch (also a partial one) to ``output``."""
+    try:
+        branch = compute(stop)
+    except ConvergenceError as exc:
+        if exc.partial is not None and len(exc.partial):
+            _save_partial(exc.partial, output)
+            raise _Failure(f"{label} failed: {exc}; partial result ({len(exc.partial)} points) saved to {output}")
+        raise _Failure(f"{label} failed: {exc}; nothing was saved")
+    _save_partial(branch, output)
+    if stop():
+        raise _Interrupted(f"{label} interrupted by signal {stop.signal}; partial result ({len(branch)} points) "
+                           f"saved to {output}; resume with --resume (where supported) or rerun")
+    return branch
+
+
+class _Failure(Exception):
+    pass
+
+
+class _Interrupted(Exception):
+    pass
+
+
+def cmd_trace(args, stop):
+    from . import api
+    api.load_config(args.config)  # validate before anything else
+    b = _run_branch(lambda st: api.trace(args.config, harmonics=args.harmonics, omega_min=args.omega_min,
+                                         omega_max=args.omega_max, stability=not args.no_stability,
+                                         name=args.name, should_stop=st), args.output, stop, "trace")
+    print(_one_line(b, args.output))
+
+
+def cmd_sweep(args, stop):
+    from . import api
+    b = _run_branch(lambda st: api.sweep(args.config, args.direction, args.step, name=args.name,
+                                         harmonics=args.harmonics, omega_min=args.omega_min,
+                                         omega_max=args.omega_max, should_stop=st), args.output, stop, "sweep")
+    print(_one_line(b, args.output))
+
+
+def cmd_run(args, stop):
+    from . import api
+    from .plotting import plot_overview
+    import matplotlib
+    matplotlib.use("Agg")
+    cfg = api.load_config(args.config)
+    out = Path(args.output_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    stem = Path(args.config).stem
+    h5 = out / f"{stem}.h5"
+    t0 = time.perf_counter()
+    b = _run_branch(lambda st: api.trace(cfg, should_stop=st), h5, stop, "trace")
+    elapsed = time.perf_counter() - t0
+    fig, _ = plot_overview([b], title=f"{stem}: p = {b.attrs['p']:g}, q = {b.attrs['q']:g}, H = {b.attrs['harmonics']}")
+    png = out / f"{stem}.png"
+    _atomic_savefig(fig, png)
+    print(f"hbcont run {args.config}: {len(b)} points in {elapsed:.2f} s ({b.termination})")
+    print(_text_summary(b.summary(), indent="  "))
+    print(f"  wrote {h5} and {png}")
+
+
+def cmd_info(args, stop):
+    from .io.hdf5 import file_info, load_all
+    info = file_info(args.file)
+    branches = load_all(args.file)
+    data = {"file": args.file, **info, "branches": [b.summary() for b in branches.values()]}
+    if args.json:
+        print(json.dumps(data, indent=2, default=str))
+        return
+    print(f"{args.file}: hbcont {info.get('hbcont_version')} schema {info.get('schema_version')} "
+          f"created {info.get('created')}")
+    for s in data["branches"]:
+        print(_text_summary(s, indent="  "))
+
+
+def cmd_plot(args, stop):
+    from .io.hdf5 import load_all
+    from .plotting import plot_branches
+    import matplotlib
+    matplotlib.use("Agg")
+    branches = load_all(args.file)
+    if args.branch:
+        missing = [n for n in args.branch if n not in branches]
+        if missing:
+            raise InputError("--branch", missing[0], f"the file holds branches {list(branches)}")
+        branches = {n: branches[n] for n in args.branch}
+    try:
+        fig, _ = plot_branches(branches, args.quantity, db=args.db, title=Path(args.file).name)
+    except ValueError as exc:
+        raise InputError("--quantity", args.quantity, str(exc)) from None
+    _atomic_savefig(fig, Path(args.output))
+    print(f"wrote {args.output}")
+
+
+def _atomic_savefig(fig, path: Path):
+    import os
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}{path.suffix}")
+    fig.savefig(tmp, dpi=150)
+    os.replace(tmp, path)
+
+
+def _one_line(b, output):
+    extra = ""
+    if len(b.folds):
+        extra += f", {len(b.folds)} folds"
+    if len(b.jumps):
+        extra += f", {len(b.jumps)} jumps"
+    return f"{b.kind} '{b.name}': {len(b)} points{extra}, {b.termination}; saved to {output}"
+
+
+def _text_summary(s: dict, indent=""):
+    lines = [f"{indent}branch '{s['name']}' ({s['kind']}): {s['points']} points, Omega "
+             f"{s['omega_range'][0]:.4g}..{s['omega_range'][1]:.4g}, H = {s.get('harmonics')}, "
+             f"p = {s.get('p')}, q = {s.get('q')}, {s.get('termination')}" if s["points"] else
+             f"{indent}branch '{s['name']}' ({s['kind']}): empty"]
+    if s.get("max_amplitude"):
+        m = s["max_amplitude"]
+        lines.append(f"{indent}  max amplitude {m['amplitude']:.6g} at Omega = {m['omega']:.6g}")
+    if s.get("max_power_balance_error") is not None:
+        lines.append(f"{indent}  power balance closes to {s['max_power_balance_error']:.2e} (relative, worst point)")
+    for f in s.get("folds", []):
+        lines.append(f"{indent}  fold at Omega = {f['omega']:.10g}, amplitude {f['amplitude']:.6g}")
+    if s.get("jump_region"):
+        a, b = s["jump_region"]
+        lines.append(f"{indent}  jump region (several solutions): Omega in [{a:.6g}, {b:.6g}]")
+    for j in s.get("jumps", []):
+        lines.append(f"{indent}  jump between Omega = {j['omega_before']:.6g} and {j['omega_after']:.6g}: "
+                     f"amplitude {j['amplitude_before']:.4g} -> {j['amplitude_after']:.4g} ({j['cause']})")
+    for bf in s.get("bifurcations", []):
+        lines.append(f"{indent}  {bf['kind']} at Omega = {bf['omega']:.10g}")
+    return "\n".join(lines)
+
+
+COMMANDS = {"trace": cmd_trace, "sweep": cmd_sweep, "run": cmd_run, "info": cmd_info, "plot": cmd_plot}
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    stop = _StopFlag()
+    try:
+        args = parser.parse_args(argv)
+        if not args.command:
+            parser.print_help()
+            return EXIT_INPUT
+        stop.install()
+        COMMANDS[args.command](args, stop)
+        return EXIT_OK
+    except (InputError, _UsageError) as exc:
+        print(f"hbcont: error: {exc}", file=sys.stderr)
+        return EXIT_INPUT
+    except _Failure as exc:
+        print(f"hbcont: numerical failure: {exc}", file=sys.stderr)
+        return EXIT_FAILURE
+    except _Interrupted as exc:
+        print(f"hbcont: {exc}", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except KeyboardInterrupt:
+        print("hbcont: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+
+
+if __name__ == "__main__":
+    sys.exit(main())

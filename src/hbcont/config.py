@@ -1,0 +1,243 @@
+"""TOML configuration -> validated model and analysis settings.
+
+The keys are the contract of design.md section 4.1/4.2b (documented in
+``docs/usage.md``).  Everything is checked before any computation: unknown
+sections or keys, missing required keys, wrong types and non-physical values
+raise :class:`hbcont.errors.InputError` with one line naming the key, the
+value and what is allowed.
+"""
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable
+
+from .errors import InputError
+
+# --------------------------------------------------------------- validators
+
+
+@dataclass(frozen=True)
+class Key:
+    """One config key: its type, its allowed range (as text and as a test), default."""
+
+    kind: type
+    allowed: str
+    test: Callable[[Any], bool] = lambda v: True
+    default: Any = None
+    required: bool = False
+
+
+def _num(allowed, test, default=None, required=False):
+    return Key(float, allowed, test, default, required)
+
+
+def _gt0(unit, default=None, required=False):
+    return _num(f"use a number > 0 ({unit})", lambda v: v > 0, default, required)
+
+
+def _ge0(unit, default=None, required=False):
+    return _num(f"use a number >= 0 ({unit})", lambda v: v >= 0, default, required)
+
+
+def _exponent(default=None, required=False):
+    return _num("use an exponent with 0 < value <= 10", lambda v: 0 < v <= 10, default, required)
+
+
+SHIP_KEYS = {
+    "length": _gt0("m, waterline length L", required=True),
+    "breadth": _gt0("m, beam B", required=True),
+    "draught": _gt0("m, draught d", required=True),
+    "mass": _gt0("kg, displacement M_b", required=True),
+    "EI": _gt0("N m^2, bending stiffness", required=True),
+    "added_mass": _ge0("kg/m, added mass per length rho_a", default=0.0),
+    "fluid_damping": _ge0("N s/m^2, fluid damping per length b", required=True),
+    "elastic_modes": Key(int, "use an integer from 0 (rigid ship) to 2000", lambda v: 0 <= v <= 2000, 3),
+    "water_density": _gt0("kg/m^3", default=1025.0),
+    "gravity": _gt0("m/s^2", default=9.81),
+}
+EQUIPMENT_KEYS = {
+    "mass": _gt0("kg, equipment mass M", required=True),
+    "position": _num("use a fraction x_c/L in [0, 1]", lambda v: 0 <= v <= 1, required=True),
+}
+ISOLATOR_KEYS = {
+    "stiffness": _gt0("N/m^q, isolator stiffness K", required=True),
+    "damping": _ge0("N (s/m)^p, isolator damping C", required=True),
+    "p": _exponent(required=True),
+    "q": _exponent(required=True),
+}
+WAVE_KEYS = {
+    "amplitude": _gt0("m, wave amplitude a", required=True),
+    "wavelength": _gt0("m"),
+    "wavelength_over_length": _gt0("wavelength / ship length"),
+}
+DUFFING_KEYS = {
+    "mass": _gt0("mass m", default=1.0),
+    "damping": _ge0("viscous damping c", required=True),
+    "stiffness": _gt0("linear stiffness k", default=1.0),
+    "cubic": _num("use a finite number (cubic stiffness k3; negative softens)", lambda v: True, required=True),
+    "force": _num("use a finite number (forcing amplitude F)", lambda v: True, required=True),
+}
+ANALYSIS_KEYS = {
+    "harmonics": Key(int, "use an integer from 1 to 100", lambda v: 1 <= v <= 100, 1),
+    "omega_min": _gt0("nondimensional frequency", required=True),
+    "omega_max": _gt0("nondimensional frequency", required=True),
+    "sweep_step": _gt0("frequency step of naive sweeps", default=0.005),
+    "method": Key(str, 'use "hbm" (harmonic balance) or "paper" (the closed-form first harmonic)',
+                  lambda v: v in ("hbm", "paper"), "hbm"),
+}
+SECTIONS = {
+    "ship": {"ship": SHIP_KEYS, "equipment": EQUIPMENT_KEYS, "isolator": ISOLATOR_KEYS,
+             "wave": WAVE_KEYS, "analysis": ANALYSIS_KEYS},
+    "duffing": {"duffing": DUFFING_KEYS, "analysis": ANALYSIS_KEYS},
+}
+MODELS = tuple(SECTIONS)
+
+
+def _check_value(name: str, key: Key, value):
+    if key.kind is float:
+        ok_type = isinstance(value, (int, float)) and not isinstance(value, bool)
+        if not ok_type:
+            raise InputError(name, value, f"expected a number; {key.allowed}")
+        value = float(value)
+        if not math.isfinite(value):
+            raise InputError(name, value, key.allowed)
+    elif key.kind is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise InputError(name, value, f"expected an integer; {key.allowed}")
+    elif key.kind is str:
+        if not isinstance(value, str):
+            raise InputError(name, value, f"expected a string; {key.allowed}")
+    if not key.test(value):
+        raise InputError(name, value, key.allowed)
+    return value
+
+
+def _section(data: dict, section: str, keys: dict) -> dict:
+    raw = data.get(section, {})
+    if not isinstance(raw, dict):
+        raise InputError(section, raw, f"[{section}] must be a table of keys")
+    for k in raw:
+        if k not in keys:
+            raise InputError(f"{section}.{k}", raw[k], f"unknown key; known keys of [{section}] are {sorted(keys)}")
+    out = {}
+    for k, spec in keys.items():
+        name = f"{section}.{k}"
+        if k in raw:
+            out[k] = _check_value(name, spec, raw[k])
+        elif spec.required:
+            raise InputError(name, "missing", f"this key is required ({spec.allowed})")
+        elif spec.default is not None:
+            out[k] = spec.default
+    return out
+
+
+# --------------------------------------------------------------- the config
+
+
+@dataclass(frozen=True)
+class Config:
+    """A validated configuration.
+
+    ``sections`` maps section name to a dict of validated values (defaults
+    filled in); ``text`` is the TOML that produced it (stored in HDF5 files).
+    """
+
+    model: str
+    sections: dict
+    text: str = ""
+    source: str = "<dict>"
+    raw: dict = field(default_factory=dict, repr=False)
+
+    @property
+    def analysis(self) -> dict:
+        return self.sections["analysis"]
+
+    def with_overrides(self, **analysis) -> "Config":
+        """A copy with ``[analysis]`` keys replaced (validated; None means keep)."""
+        changes = {k: v for k, v in analysis.items() if v is not None}
+        if not changes:
+            return self
+        raw = {s: dict(v) if isinstance(v, dict) else v for s, v in self.raw.items()}
+        raw.setdefault("analysis", {}).update(changes)
+        return parse_config(raw, source=self.source)
+
+    def set_value(self, dotted: str, value) -> "Config":
+        """A copy with any numeric key ``section.key`` replaced (validated)."""
+        section, _, key = dotted.partition(".")
+        if section not in SECTIONS[self.model] or key not in SECTIONS[self.model][section]:
+            known = [f"{s}.{k}" for s, ks in SECTIONS[self.model].items() for k in ks]
+            raise InputError("param", dotted, f"use a config key section.key; known keys are {known}")
+        raw = {s: dict(v) if isinstance(v, dict) else v for s, v in self.raw.items()}
+        raw.setdefault(section, {})[key] = value
+        return parse_config(raw, source=self.source)
+
+
+def parse_config(data: dict, *, text: str = "", source: str = "<dict>") -> Config:
+    """Validate a parsed TOML document (a dict) into a :class:`Config`."""
+    if not isinstance(data, dict):
+        raise InputError("config", type(data).__name__, "expected a table of sections")
+    model = data.get("model", "ship")
+    if model not in SECTIONS:
+        raise InputError("model", model, f"use one of {list(MODELS)}")
+    schema = SECTIONS[model]
+    for s in data:
+        if s != "model" and s not in schema:
+            raise InputError(s, "section" if isinstance(data[s], dict) else data[s],
+                             f"unknown section or key; model {model!r} takes sections {sorted(schema)}")
+    sections = {name: _section(data, name, keys) for name, keys in schema.items()}
+    text = text or to_toml(data)
+    a = sections["analysis"]
+    if a["omega_min"] >= a["omega_max"]:
+        raise InputError("analysis.omega_min", a["omega_min"],
+                         f"must be below analysis.omega_max = {a['omega_max']}")
+    if model == "ship":
+        w = sections["wave"]
+        has = [k for k in ("wavelength", "wavelength_over_length") if k in w]
+        if len(has) != 1:
+            raise InputError("wave.wavelength", "missing" if not has else "both given",
+                             "give exactly one of wave.wavelength (m) or wave.wavelength_over_length")
+        if "wavelength_over_length" in w:
+            w["wavelength"] = w.pop("wavelength_over_length") * sections["ship"]["length"]
+        if a["method"] == "paper" and a["harmonics"] != 1:
+            raise InputError("analysis.method", "paper", "the paper's closed form has harmonics = 1 only")
+    return Config(model, sections, text, source, data)
+
+
+def load_config(source) -> Config:
+    """Load a config from a path, a TOML string's parsed dict, or a :class:`Config`."""
+    if isinstance(source, Config):
+        return source
+    if isinstance(source, dict):
+        return parse_config(source)
+    path = Path(source)
+    if not path.is_file():
+        raise InputError("config", str(source), "no such file; give the path of a TOML config")
+    text = path.read_text(encoding="utf-8")
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError("config", str(path), f"TOML syntax error: {exc}") from None
+    return parse_config(data, text=text, source=str(path))
+
+
+def to_toml(data: dict) -> str:
+    """Write a config dict (top-level scalars and one level of tables) as TOML."""
+
+    def value(v):
+        if isinstance(v, bool):
+            return "true" if v else "false"
+        if isinstance(v, str):
+            return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+        if isinstance(v, float):
+            return repr(v)
+        return str(v)
+
+    lines = [f"{k} = {value(v)}" for k, v in data.items() if not isinstance(v, dict)]
+    for section, table in data.items():
+        if isinstance(table, dict):
+            lines.append(f"\n[{section}]")
+            lines.extend(f"{k} = {value(v)}" for k, v in table.items())
+    return "\n".join(lines).strip() + "\n"

@@ -1,0 +1,127 @@
+"""Natural-parameter continuation: the naive frequency sweep of the paper.
+
+The sweep visits a fixed grid lambda_0, lambda_0 +- step, ... and starts Newton
+at each point from the previous solution, exactly as the paper's section 7.2.2
+does with increasing and decreasing frequency.  It cannot pass a fold: past a
+fold it lands on another branch (a *jump*) or fails.  Jumps are recorded (see
+:class:`hbcont.options.SweepOptions` for the test), so that they can be
+compared with the folds found by arclength continuation.
+
+The sweep is generic: ``system`` needs ``linearize(x, lam, need_lambda=False)``
+returning ``(R, dR/dx, _)`` and ``initial_guess(lam)``.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import Termination
+from ..options import NewtonOptions, SweepOptions
+from ..solvers.newton import newton
+
+
+@dataclass
+class SweepJump:
+    index: int            # first point after the jump
+    lam_before: float
+    lam_after: float
+    cause: str            # "discontinuity" | "newton-failure"
+
+
+@dataclass
+class SweepResult:
+    lam: np.ndarray
+    x: np.ndarray
+    newton_iterations: np.ndarray
+    jumps: list = field(default_factory=list)
+    termination: Termination = Termination.REACHED_END
+    message: str = ""
+    failed_attempts: int = 0
+
+
+def sweep_grid(lam_start: float, lam_end: float, step: float) -> np.ndarray:
+    """Grid from ``lam_start`` towards ``lam_end`` (inclusive) with spacing ``step``."""
+    n = int(np.floor(abs(lam_end - lam_start) / step + 1e-9))
+    grid = lam_start + np.sign(lam_end - lam_start) * step * np.arange(n + 1)
+    if abs(grid[-1] - lam_end) > 1e-9 * max(1.0, abs(lam_end)):
+        grid = np.append(grid, lam_end)
+    return grid
+
+
+def _same(a, b, rtol):
+    return np.max(np.abs(a - b)) <= rtol * max(np.max(np.abs(a)), np.max(np.abs(b)), np.finfo(float).tiny)
+
+
+def natural_sweep(system, lam_start: float, lam_end: float, *, options: SweepOptions = SweepOptions(),
+                  newton_options: NewtonOptions = NewtonOptions(), x0=None, should_stop=None) -> SweepResult:
+    """Sweep ``lam`` from ``lam_start`` to ``lam_end``; see the module docstring.
+
+    ``should_stop()`` (optional) is polled after every point; when it returns
+    True the sweep ends with ``Termination.USER_STOP`` and keeps what it has.
+    """
+    grid = sweep_grid(lam_start, lam_end, options.step)
+
+    def solve(x_start, lam):
+        return newton(lambda z: system.linearize(z, lam, need_lambda=False)[:2], x_start, newton_options,
+                      residual=lambda z: system.residual(z, lam))
+
+    lams, xs, nits, jumps = [], [], [], []
+    failed = 0
+    x_prev = np.asarray(x0, dtype=float) if x0 is not None else system.initial_guess(grid[0])
+    for i, lam in enumerate(grid):
+        res = solve(x_prev, lam)
+        cause = None
+        if not res.converged:
+            failed += 1
+            fresh = _fresh_start(system, solve, lam, x_prev)
+            if not fresh.converged:
+                term = Termination.START_FAILED if i == 0 else Termination.NEWTON_FAILED
+                msg = (f"Newton failed at Omega = {lam:.6g} from the previous point ({res.message}) "
+                       f"and from the linear start ({fresh.message}); {term.advice}")
+                return SweepResult(np.array(lams), np.array(xs).reshape(len(xs), -1), np.array(nits, int),
+                                   jumps, term, msg, failed)
+            res = fresh
+            cause = "newton-failure" if i > 0 else None
+        if i > 0 and cause is None and _is_jump(solve, res.x, xs[-1], lams[-1], options):
+            cause = "discontinuity"
+        if cause is not None:
+            jumps.append(SweepJump(i, float(lams[-1]), float(lam), cause))
+        lams.append(float(lam))
+        xs.append(res.x)
+        nits.append(res.nit)
+        x_prev = res.x
+        if should_stop is not None and should_stop():
+            return SweepResult(np.array(lams), np.array(xs), np.array(nits, int), jumps, Termination.USER_STOP,
+                               f"stopped by the user at Omega = {lam:.6g}", failed)
+    return SweepResult(np.array(lams), np.array(xs), np.array(nits, int), jumps, Termination.REACHED_END,
+                       "reached the end of the sweep", failed)
+
+
+def _fresh_start(system, solve, lam, x_prev):
+    """Solve from the system's candidate starts; keep the solution nearest ``x_prev``.
+
+    ``system.candidate_starts(lam)`` (optional) lists starts; the default is
+    ``[system.initial_guess(lam)]``.
+    """
+    starts = system.candidate_starts(lam) if hasattr(system, "candidate_starts") else [system.initial_guess(lam)]
+    best = None
+    for x0 in starts:
+        r = solve(x0, lam)
+        if r.converged and (best is None or np.linalg.norm(r.x - x_prev) < np.linalg.norm(best.x - x_prev)):
+            best = r
+        elif best is None:
+            last_failure = r
+    return best if best is not None else last_failure
+
+
+def _is_jump(solve, x_new, x_old, lam_old, options) -> bool:
+    """True when solution ``x_new`` does not lead back to ``x_old`` at ``lam_old``."""
+    if _same(x_new, x_old, options.same_rtol):
+        return False
+    back = solve(x_new, lam_old)
+    if back.converged:
+        return not _same(back.x, x_old, options.same_rtol)
+    a_new = np.linalg.norm(x_new)
+    a_old = np.linalg.norm(x_old)
+    return abs(a_new - a_old) > options.jump_rtol * max(a_new, a_old)

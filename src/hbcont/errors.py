@@ -1,0 +1,78 @@
+"""Error types and termination statuses shared by every part of hbcont.
+
+Two failure channels (see ``docs/errors.md``):
+
+* invalid input raises :class:`InputError` (a ``ValueError``) at once, with a
+  one-line message naming the field, the value and what is allowed;
+* a numerical failure is recorded in the result object (a :class:`Termination`
+  status plus a message saying what to change); the top-level calls raise
+  :class:`ConvergenceError`, which carries the partial result, unless told not to.
+"""
+from __future__ import annotations
+
+import enum
+
+
+class InputError(ValueError):
+    """Bad user input: a config key, an argument or a file with a wrong value.
+
+    The message is one line: ``<field>: <value> is not allowed; <what is>``.
+    """
+
+    def __init__(self, field: str, value, allowed: str):
+        self.field = field
+        self.value = value
+        self.allowed = allowed
+        super().__init__(f"{field}: {value!r} is not allowed; {allowed}")
+
+
+class FileFormatError(InputError):
+    """An HDF5 file that is not an hbcont file, or has a wrong schema."""
+
+
+class ConvergenceError(RuntimeError):
+    """A numerical failure; ``partial`` holds what was computed before it."""
+
+    def __init__(self, message: str, partial=None):
+        super().__init__(message)
+        self.partial = partial
+
+
+class Termination(enum.Enum):
+    """Why a branch computation (sweep, continuation, ...) stopped."""
+
+    REACHED_END = "reached-end"
+    MAX_STEPS = "max-steps"
+    DS_BELOW_MIN = "ds-below-min"
+    START_FAILED = "start-failed"
+    NEWTON_FAILED = "newton-failed"
+    USER_STOP = "user-stop"
+    EVENT = "event"
+
+    @property
+    def success(self) -> bool:
+        return self in (Termination.REACHED_END, Termination.EVENT)
+
+    @property
+    def advice(self) -> str:
+        return _ADVICE[self]
+
+
+_ADVICE = {
+    Termination.REACHED_END: "the end of the parameter range was reached",
+    Termination.MAX_STEPS: "the step budget ran out; increase max_steps or ds_max",
+    Termination.DS_BELOW_MIN: (
+        "the step size fell below ds_min; decrease ds_min, loosen the Newton tolerance, "
+        "or raise the harmonic count / time samples if the residual is noisy"
+    ),
+    Termination.START_FAILED: (
+        "Newton did not converge at the first point; give a better initial guess "
+        "or start at a frequency away from resonance"
+    ),
+    Termination.NEWTON_FAILED: (
+        "Newton did not converge and no fallback start recovered; reduce the step "
+        "or increase NewtonOptions.max_iter"
+    ),
+    Termination.USER_STOP: "stopped by the user (interrupt or callback); resume from the saved file",
+    Termination.EVENT: "stopped at a requested event",
+}

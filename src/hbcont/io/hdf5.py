@@ -1,0 +1,238 @@
+"""HDF5 storage of branches (layout: ``docs/hdf5.md``, design.md section 4.3).
+
+Files are written atomically: everything goes to a temporary file in the
+target's directory, which is flushed, synced and then renamed over the target
+(``os.replace``), so an interrupted or killed run leaves either the old file or
+the new one, never a corrupt one.  Only plain numeric and string data are
+stored; no pickles.
+"""
+from __future__ import annotations
+
+import datetime as _dt
+import json
+import os
+import shutil
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+from .. import __version__
+from ..branch import POINT_ARRAYS, Branch, Table
+from ..errors import FileFormatError, InputError
+
+SCHEMA_VERSION = 1
+_TABLES = ("folds", "bifurcations", "jumps")
+_STR = h5py.string_dtype()
+
+
+def _as_dict(branches) -> dict:
+    if isinstance(branches, Branch):
+        return {branches.name: branches}
+    if isinstance(branches, dict):
+        return dict(branches)
+    out = {}
+    for b in branches:
+        if not isinstance(b, Branch):
+            raise InputError("branches", type(b).__name__, "pass Branch objects")
+        out[b.name] = b
+    return out
+
+
+def _validate_name(name: str):
+    if not name or "/" in name or name.startswith("."):
+        raise InputError("name", name, "use a non-empty branch name without '/' that does not start with '.'")
+
+
+def save(branches, path, *, config_text: str | None = None, append: bool = False) -> Path:
+    """Write branches to ``path`` atomically.
+
+    Parameters
+    ----------
+    branches : Branch, list of Branch or dict name -> Branch
+    path : str or Path
+    config_text : str, optional
+        TOML text stored as the root ``config`` attribute (default: the
+        ``config`` attribute of the first branch, if any).
+    append : bool
+        Keep the branches already in ``path`` (a branch of the same name is
+        replaced).  The old file is untouched until the new one is complete.
+    """
+    items = _as_dict(branches)
+    for name in items:
+        _validate_name(name)
+    path = Path(path)
+    if path.parent and not path.parent.exists():
+        path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
+    try:
+        if append and path.exists():
+            _check_file(path)
+            shutil.copyfile(path, tmp)
+            mode = "r+"
+        else:
+            mode = "w"
+        with h5py.File(tmp, mode) as f:
+            if config_text is None:
+                config_text = next((b.attrs.get("config") for b in items.values() if b.attrs.get("config")), "")
+            f.attrs["hbcont_version"] = __version__
+            f.attrs["schema_version"] = SCHEMA_VERSION
+            f.attrs["created"] = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
+            if config_text or "config" not in f.attrs:
+                f.attrs["config"] = config_text or ""
+            group = f.require_group("branches")
+            for name, b in items.items():
+                if name in group:
+                    del group[name]
+                write_branch(group.create_group(name), b)
+            f.flush()
+        with open(tmp, "rb+") as fh:
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+    return path
+
+
+def _attr_value(v):
+    if isinstance(v, (bool, np.bool_)):
+        return bool(v)
+    if isinstance(v, (int, float, np.integer, np.floating, str)):
+        return v
+    return None
+
+
+def write_branch(g: h5py.Group, b: Branch):
+    """Write one branch into an (empty) group."""
+    g.attrs["name"] = b.name
+    g.attrs["kind"] = b.kind
+    extra = {}
+    for k, v in b.attrs.items():
+        if k == "config":
+            g.attrs["config"] = str(v)
+            continue
+        val = _attr_value(v)
+        if val is None:
+            extra[k] = v
+        else:
+            g.attrs[k] = val
+    if extra:
+        g.attrs["json_attrs"] = json.dumps(extra, default=_json_default)
+    g.create_dataset("omega", data=np.asarray(b.omega, dtype=float))
+    g.create_dataset("coefficients", data=np.asarray(b.coefficients, dtype=float))
+    for k, v in b.arrays.items():
+        if v is None:
+            continue
+        arr = np.asarray(v)
+        g.create_dataset(k, data=arr)
+    for t in _TABLES:
+        table = getattr(b, t)
+        tg = g.create_group(t)
+        for col, arr in table.columns.items():
+            if arr.dtype == object or arr.dtype.kind in "US":
+                tg.create_dataset(col, data=np.array([str(s) for s in arr], dtype=object), dtype=_STR)
+            else:
+                tg.create_dataset(col, data=arr)
+
+
+def _json_default(o):
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    if isinstance(o, (np.integer, np.floating)):
+        return o.item()
+    return str(o)
+
+
+def _check_file(path: Path) -> h5py.File:
+    path = Path(path)
+    if not path.is_file():
+        raise FileFormatError("file", str(path), "no such file; give the path of an hbcont HDF5 file")
+    try:
+        f = h5py.File(path, "r")
+    except OSError:
+        raise FileFormatError("file", str(path), "not an HDF5 file (or it is damaged)") from None
+    with f:
+        version = f.attrs.get("schema_version")
+        if version is None or "branches" not in f:
+            raise FileFormatError("file", str(path), "not an hbcont file (no schema_version attribute or /branches group)")
+        if int(version) > SCHEMA_VERSION:
+            raise FileFormatError("schema_version", int(version),
+                                  f"this hbcont ({__version__}) reads schema versions <= {SCHEMA_VERSION}; upgrade hbcont")
+    return path
+
+
+def read_branch(g: h5py.Group, where: str = "") -> Branch:
+    """Read one branch group, checking the datasets it must have."""
+    for ds in ("omega", "coefficients"):
+        if ds not in g:
+            raise FileFormatError(f"{where}/{ds}", "missing", "every branch needs omega and coefficients datasets")
+    omega = g["omega"][()]
+    coeffs = g["coefficients"][()]
+    if omega.ndim != 1 or coeffs.ndim != 2 or coeffs.shape[0] != omega.shape[0]:
+        raise FileFormatError(f"{where}/coefficients", f"shape {coeffs.shape}",
+                              f"expected (n, m) with n = len(omega) = {omega.shape[0]}")
+    arrays = {}
+    for k in g:
+        if k in ("omega", "coefficients") or k in _TABLES or not isinstance(g[k], h5py.Dataset):
+            continue
+        arr = g[k][()]
+        if arr.shape[:1] != omega.shape:
+            raise FileFormatError(f"{where}/{k}", f"shape {arr.shape}", f"expected first dimension {omega.shape[0]}")
+        arrays[k] = arr
+    attrs = {}
+    for k, v in g.attrs.items():
+        if k in ("name", "kind", "json_attrs"):
+            continue
+        attrs[k] = v.item() if hasattr(v, "item") else v
+    if "json_attrs" in g.attrs:
+        attrs.update(json.loads(g.attrs["json_attrs"]))
+    tables = {}
+    for t in _TABLES:
+        if t in g:
+            cols = {}
+            for col in g[t]:
+                arr = g[t][col][()]
+                if arr.dtype == object:
+                    arr = np.array([s.decode() if isinstance(s, bytes) else s for s in arr], dtype=object)
+                cols[col] = arr
+            if cols:
+                tables[t] = Table(**cols)
+    name = g.attrs.get("name", Path(g.name).name)
+    return Branch(name=str(name), kind=str(g.attrs.get("kind", "")), omega=omega, coefficients=coeffs,
+                  arrays=arrays, attrs=attrs, **tables)
+
+
+def load_all(path) -> dict:
+    """Every branch in ``path`` as a dict name -> Branch (file order)."""
+    path = _check_file(path)
+    with h5py.File(path, "r") as f:
+        root_config = f.attrs.get("config", "")
+        out = {}
+        for name in f["branches"]:
+            b = read_branch(f["branches"][name], f"/branches/{name}")
+            b.attrs.setdefault("config", root_config)
+            out[name] = b
+    return out
+
+
+def load(path, name: str | None = None) -> Branch:
+    """One branch from ``path``: the named one, the only one, or else the first continuation branch."""
+    branches = load_all(path)
+    if not branches:
+        raise FileFormatError("file", str(path), "the file holds no branches")
+    if name is not None:
+        if name not in branches:
+            raise InputError("name", name, f"the file holds branches {list(branches)}")
+        return branches[name]
+    for b in branches.values():
+        if b.kind == "continuation":
+            return b
+    return next(iter(branches.values()))
+
+
+def file_info(path) -> dict:
+    """Root attributes of an hbcont file (for ``hbcont info``)."""
+    path = _check_file(path)
+    with h5py.File(path, "r") as f:
+        return {k: (v.item() if hasattr(v, "item") else v) for k, v in f.attrs.items() if k != "config"}

@@ -1,0 +1,271 @@
+"""The paper's equipment – nonlinear isolator – flexible ship – wave model.
+
+Dimensional model (paper eqs. 1–3, SI units): a uniform free–free beam of
+length L, mass per length rho_b = M_b / L and bending stiffness EI floats in
+water (buoyancy k_w = rho g B per length, added mass rho_a, fluid damping b)
+and is loaded by the head wave xi(x, t) = a sin(k x - omega_e t).  Equipment
+of mass M sits at x_c on an isolator with force
+
+    f_c = C d' |d'|^(p-1) + K d |d|^(q-1),   d = z - w(x_c, t).
+
+Expanding w in the dry modes (eq. 8) gives the modal equations (9b)
+
+    M_n q_n'' + C_n q_n' + K_n q_n = Q_n(t) + f_c W_n(x_c)
+
+with the generalised quantities of eq. (9c) and the equipment equation
+M z'' = -f_c.  :class:`ShipModel` holds their nondimensional form (eqs. 10–12):
+length scale a, time scale 1/Omega0, Omega0 = sqrt(K a^(q-1) / M), force scale
+M a Omega0^2, power scale M a^2 Omega0^3.
+
+Complex harmonics follow ``u(T) = Re(U exp(i Omega T))`` throughout.  The wave
+load on mode n, divided by M_n a Omega0^2 (i.e. gamma_n times the paper's
+Q_n-bar), is
+
+    gQ_n(Omega) = (k_w - rho_a omega_e^2 + i b omega_e) (S4_n + i S2_n) / (M_n Omega0^2),
+
+S2_n, S4_n the wave integrals of eq. (13b) in metres.  This is the corrected
+eq. (13a); see ``docs/theory.md`` for the paper's sign and index misprints.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import InputError
+from .beam import FreeFreeBeamModes
+
+
+def _require(name, value, ok, allowed):
+    if not ok:
+        raise InputError(name, value, allowed)
+
+
+def _positive(name, value):
+    _require(name, value, isinstance(value, (int, float)) and not isinstance(value, bool)
+             and np.isfinite(value) and value > 0, "use a finite number > 0")
+
+
+def _nonnegative(name, value):
+    _require(name, value, isinstance(value, (int, float)) and not isinstance(value, bool)
+             and np.isfinite(value) and value >= 0, "use a finite number >= 0")
+
+
+@dataclass(frozen=True)
+class ShipParameters:
+    """The hull and the water, SI units (config section ``[ship]``)."""
+
+    length: float = 143.0
+    breadth: float = 21.3
+    draught: float = 7.5
+    mass: float = 2.35e7
+    EI: float = 5.43e12
+    added_mass: float = 0.0
+    fluid_damping: float = 1.9e4
+    elastic_modes: int = 3
+    water_density: float = 1025.0
+    gravity: float = 9.81
+
+    def __post_init__(self):
+        for name in ("length", "breadth", "draught", "mass", "EI", "water_density", "gravity"):
+            _positive(f"ship.{name}", getattr(self, name))
+        _nonnegative("ship.added_mass", self.added_mass)
+        _nonnegative("ship.fluid_damping", self.fluid_damping)
+        m = self.elastic_modes
+        _require("ship.elastic_modes", m, isinstance(m, int) and not isinstance(m, bool) and 0 <= m <= 2000,
+                 "use an integer from 0 (rigid ship) to 2000")
+
+
+@dataclass(frozen=True)
+class EquipmentParameters:
+    """Equipment mass [kg] and mounting position x_c / L (``[equipment]``)."""
+
+    mass: float = 9.6e3
+    position: float = 0.25
+
+    def __post_init__(self):
+        _positive("equipment.mass", self.mass)
+        x = self.position
+        _require("equipment.position", x, isinstance(x, (int, float)) and not isinstance(x, bool)
+                 and 0.0 <= x <= 1.0, "use a fraction of the ship length in [0, 1]")
+
+
+@dataclass(frozen=True)
+class IsolatorParameters:
+    """Isolator law ``C d'|d'|^(p-1) + K d|d|^(q-1)`` (``[isolator]``).
+
+    K in N/m^q, C in N (s/m)^p; 0 < p, q <= 10.
+    """
+
+    stiffness: float = 1.92e6
+    damping: float = 2.0e3
+    p: float = 1.0
+    q: float = 1.0
+
+    def __post_init__(self):
+        _positive("isolator.stiffness", self.stiffness)
+        _nonnegative("isolator.damping", self.damping)
+        for name in ("p", "q"):
+            v = getattr(self, name)
+            _require(f"isolator.{name}", v, isinstance(v, (int, float)) and not isinstance(v, bool)
+                     and 0.0 < v <= 10.0, "use an exponent with 0 < value <= 10")
+
+
+@dataclass(frozen=True)
+class WaveParameters:
+    """Wave amplitude a [m] and wavelength lambda [m] (``[wave]``)."""
+
+    amplitude: float = 1.0
+    wavelength: float = 143.0
+
+    def __post_init__(self):
+        _positive("wave.amplitude", self.amplitude)
+        _positive("wave.wavelength", self.wavelength)
+
+
+@dataclass(frozen=True)
+class ShipModel:
+    """Nondimensional modal model of the paper (eqs. 10–13).
+
+    Arrays have one entry per retained mode: heave, pitch, then the elastic
+    modes.  Build it with :meth:`from_parameters`.
+
+    Attributes
+    ----------
+    Xi : natural frequencies omega_n / Omega0 with buoyancy (eq. 12)
+    two_zeta_Xi : 2 xi_n Xi_n = b / ((rho_a + rho_b) Omega0), the modal damping
+    gamma : M / M_n, M_n = (rho_a + rho_b) int W_n^2 dx
+    Wc : W_n(x_c)
+    wave_shape : (S4 + i S2) / (M_n Omega0^2) [m^2/N]; multiplied by
+        ``k_w - rho_a omega^2 + i b omega`` it gives gQ_n (module docstring)
+    eta, p, q : isolator law in nondimensional form (eq. 11)
+    Omega0 : time scale [rad/s]; power_scale : W per nondimensional power unit
+    """
+
+    ship: ShipParameters
+    equipment: EquipmentParameters
+    isolator: IsolatorParameters
+    wave: WaveParameters
+    modes: FreeFreeBeamModes = field(repr=False)
+    Omega0: float
+    eta: float
+    Xi: np.ndarray = field(repr=False)
+    two_zeta_Xi: np.ndarray = field(repr=False)
+    gamma: np.ndarray = field(repr=False)
+    Wc: np.ndarray = field(repr=False)
+    wave_shape: np.ndarray = field(repr=False)
+    # coefficients of k_w - rho_a omega^2 + i b omega in Omega: c0 - c2 W^2 + i c1 W
+    wave_c0: float
+    wave_c1: float
+    wave_c2: float
+
+    @classmethod
+    def from_parameters(cls, ship=None, equipment=None, isolator=None, wave=None) -> "ShipModel":
+        ship = ship or ShipParameters()
+        equipment = equipment or EquipmentParameters()
+        isolator = isolator or IsolatorParameters()
+        wave = wave or WaveParameters()
+        a = wave.amplitude
+        M = equipment.mass
+        modes = FreeFreeBeamModes(ship.length, ship.elastic_modes)
+        rho_b = ship.mass / ship.length
+        rho_v = rho_b + ship.added_mass
+        k_w = ship.water_density * ship.gravity * ship.breadth
+        Omega0 = float(np.sqrt(isolator.stiffness * a ** (isolator.q - 1.0) / M))
+        eta = isolator.damping * a ** (isolator.p - 1.0) * Omega0 ** (isolator.p - 2.0) / (2.0 * M)
+        m_int = modes.modal_mass_integral
+        Mn = rho_v * m_int
+        omega_n = np.sqrt((ship.EI * modes.beta ** 4 + k_w) / rho_v)
+        k = 2.0 * np.pi / wave.wavelength
+        S = modes.wave_integrals(k)  # S2 - i S4
+        S2, S4 = S.real, -S.imag
+        return cls(
+            ship=ship, equipment=equipment, isolator=isolator, wave=wave, modes=modes,
+            Omega0=Omega0, eta=float(eta),
+            Xi=omega_n / Omega0,
+            two_zeta_Xi=np.full(modes.n_modes, ship.fluid_damping / (rho_v * Omega0)),
+            gamma=M / Mn,
+            Wc=modes.shape(equipment.position * ship.length),
+            wave_shape=(S4 + 1j * S2) / (Mn * Omega0 ** 2),
+            wave_c0=k_w, wave_c1=ship.fluid_damping * Omega0,
+            wave_c2=ship.added_mass * Omega0 ** 2,
+        )
+
+    # ----------------------------------------------------------------- scales
+    @property
+    def p(self) -> float:
+        return float(self.isolator.p)
+
+    @property
+    def q(self) -> float:
+        return float(self.isolator.q)
+
+    @property
+    def n_modes(self) -> int:
+        return int(self.Xi.size)
+
+    @property
+    def power_scale(self) -> float:
+        """Watts per nondimensional power unit, M a^2 Omega0^3."""
+        return float(self.equipment.mass * self.wave.amplitude ** 2 * self.Omega0 ** 3)
+
+    @property
+    def natural_frequencies_hz(self) -> np.ndarray:
+        """omega_n / 2 pi [Hz] of the hull in water (buoyancy, added mass)."""
+        return self.Xi * self.Omega0 / (2.0 * np.pi)
+
+    @property
+    def dry_frequencies_hz(self) -> np.ndarray:
+        """Dry in-vacuo frequencies sqrt(EI/rho_b) beta_n^2 / 2 pi [Hz] (eq. 7a)."""
+        rho_b = self.ship.mass / self.ship.length
+        return np.sqrt(self.ship.EI / rho_b) * self.modes.beta ** 2 / (2.0 * np.pi)
+
+    # ---------------------------------------------------------------- physics
+    def receptance(self, w) -> np.ndarray:
+        """Modal receptances H_n(w) = 1 / (Xi_n^2 - w^2 + i 2 xi_n Xi_n w).
+
+        ``w`` is a nondimensional frequency (array); returns ``w.shape + (n_modes,)``.
+        """
+        w = np.asarray(w, dtype=float)[..., None]
+        return 1.0 / (self.Xi ** 2 - w * w + 1j * self.two_zeta_Xi * w)
+
+    def wave_force(self, Omega: float) -> np.ndarray:
+        """gQ_n(Omega): the wave's modal load divided by M_n a Omega0^2 (complex)."""
+        return self.wave_shape * complex(self.wave_c0 - self.wave_c2 * Omega ** 2, self.wave_c1 * Omega)
+
+    def wave_force_derivative(self, Omega: float) -> np.ndarray:
+        """d gQ_n / d Omega."""
+        return self.wave_shape * complex(-2.0 * self.wave_c2 * Omega, self.wave_c1)
+
+    def modal_response(self, Omega: float, isolator_force: np.ndarray) -> np.ndarray:
+        """Complex modal amplitudes q_n,k for harmonics k = 0..H.
+
+        ``isolator_force`` holds the complex harmonics F_k of the
+        nondimensional isolator force (k = 0..H); only k = 1 carries the wave:
+        ``q_nk = H_n(k Omega) (gamma_n W_n F_k + delta_k1 gQ_n)``.
+        Returns shape (H+1, n_modes).
+        """
+        F = np.asarray(isolator_force, dtype=complex)
+        kw = np.arange(F.size) * Omega
+        load = (self.gamma * self.Wc)[None, :] * F[:, None]
+        if F.size > 1:
+            load[1] += self.wave_force(Omega)
+        return self.receptance(kw) * load
+
+    def hull_displacement(self, x_over_L, modal: np.ndarray) -> np.ndarray:
+        """Complex w(x)/a harmonics at positions x/L from modal amplitudes (H+1, n)."""
+        W = self.modes.shape(np.asarray(x_over_L) * self.ship.length)
+        return modal @ W.T if W.ndim == 2 else modal @ W
+
+    def wave_load_density(self, x_over_L, Omega: float) -> np.ndarray:
+        """Complex amplitude of the wave load per length, f_xi-bar = f_xi / (M Omega0^2).
+
+        Nondimensional like the paper's eq. (46a),
+        with x-bar = x / a so that integrating over x-bar gives the modal loads.
+        """
+        x = np.asarray(x_over_L) * self.ship.length
+        k = 2.0 * np.pi / self.wave.wavelength
+        fac = complex(self.wave_c0 - self.wave_c2 * Omega ** 2, self.wave_c1 * Omega)
+        # xi = Re(i a e^{-ikx} e^{i omega t})
+        a = self.wave.amplitude
+        return fac * 1j * a * np.exp(-1j * k * x) / (self.equipment.mass * self.Omega0 ** 2)

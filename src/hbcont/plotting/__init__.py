@@ -1,0 +1,4 @@
+"""matplotlib figures of branches; imported only when plotting is asked for."""
+from .frf import plot_branch, plot_branches, plot_overview, values
+
+__all__ = ["plot_branch", "plot_branches", "plot_overview", "values"]

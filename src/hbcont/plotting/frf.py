@@ -1,0 +1,129 @@
+"""Response and power-flow spectra of branches.
+
+Every function takes branches (and an optional ``ax``), never opens files,
+and returns ``(fig, ax)``.  Stable parts are drawn solid and unstable parts
+dashed when a branch carries ``stable``; without stability information the
+segments between folds alternate solid/dashed.  Folds are marked with
+triangles, sweep jumps with arrows.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+DB_REF_W = 1e-12  # the paper's dB reference for power, 1e-12 W
+
+QUANTITIES = {
+    "amplitude": ("amplitude", r"$\Delta_1 = |\delta_1| / a$"),
+    "peak": ("peak", r"max $|\delta| / a$"),
+    "E_k": ("E_k", r"$E_k$ (eq. 53b)"),
+    "P_in": ("P_in", r"$\langle P_{in} \rangle$"),
+    "P_a": ("P_a", r"$\langle P_a \rangle$"),
+}
+_POWER = ("P_in", "P_a")
+
+
+def values(branch, quantity: str, db: bool = False) -> tuple[np.ndarray, str]:
+    """The plotted values and axis label of ``quantity`` (dB re 1e-12 W for powers)."""
+    if quantity not in QUANTITIES:
+        raise ValueError(f"quantity: {quantity!r} is not allowed; use one of {list(QUANTITIES)}")
+    key, label = QUANTITIES[quantity]
+    y = getattr(branch, key)
+    if y is None:
+        raise ValueError(f"quantity: {quantity!r} is not stored in branch {branch.name!r}")
+    y = np.asarray(y, dtype=float)
+    if db:
+        if quantity in _POWER:
+            scale = float(branch.attrs.get("power_scale", 1.0))
+            with np.errstate(divide="ignore", invalid="ignore"):
+                y = 10.0 * np.log10(np.abs(y) * scale / DB_REF_W)
+            label = label + r" [dB re $10^{-12}$ W]"
+        else:
+            with np.errstate(divide="ignore"):
+                y = 20.0 * np.log10(np.abs(y)) if quantity in ("amplitude", "peak") else 10.0 * np.log10(np.abs(y))
+            label = label + " [dB]"
+    return y, label
+
+
+def values_at_folds(branch, quantity, db):
+    y = np.asarray(branch.folds.amplitude, dtype=float)
+    return 20.0 * np.log10(y) if db else y
+
+
+def _segments(branch):
+    """(start, stop, stable) index ranges: by stability, else split at folds."""
+    n = len(branch)
+    if branch.stable is not None:
+        st = np.asarray(branch.stable, dtype=bool)
+        cuts = np.nonzero(st[1:] != st[:-1])[0] + 1
+        edges = np.concatenate([[0], cuts, [n]])
+        # overlap by one point so the line is continuous
+        return [(max(a - 1, 0), b, bool(st[a])) for a, b in zip(edges[:-1], edges[1:])]
+    idx = np.sort(np.asarray(branch.folds.index, dtype=int)) if len(branch.folds) else np.array([], int)
+    edges = np.concatenate([[0], idx, [n]])
+    return [(max(a - 1, 0), b, i % 2 == 0) for i, (a, b) in enumerate(zip(edges[:-1], edges[1:]))]
+
+
+def plot_branch(branch, quantity: str = "amplitude", *, db: bool = False, ax=None, label=None, color=None,
+                log=None, mark_folds: bool = True, **line_kw):
+    """Plot one branch against Omega; returns ``(fig, ax)``."""
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(7, 4.2))
+    else:
+        fig = ax.figure
+    y, ylabel = values(branch, quantity, db)
+    w = np.asarray(branch.omega)
+    color = color or ax._get_lines.get_next_color()
+    first = True
+    for a, b, solid in _segments(branch):
+        ax.plot(w[a:b], y[a:b], "-" if solid else "--", color=color, label=(label or branch.name) if first else None,
+                **line_kw)
+        first = False
+    if mark_folds and len(branch.folds):
+        fi = np.clip(np.asarray(branch.folds.index, dtype=int), 0, len(w) - 1)
+        fy = values_at_folds(branch, quantity, db) if quantity == "amplitude" else y[fi]
+        ax.plot(branch.folds.omega, fy, "v", color=color, ms=6, mfc="white", label=None)
+    for row in branch.jumps.rows():
+        i = int(row["index"])
+        ax.annotate("", xy=(w[i], y[i]), xytext=(w[i - 1], y[i - 1]),
+                    arrowprops=dict(arrowstyle="->", color=color, lw=1.2))
+    if log is None:
+        log = not db and quantity in ("amplitude", "peak", "E_k", "P_in", "P_a")
+    if log and np.all(np.asarray(y)[np.isfinite(y)] > 0):
+        ax.set_yscale("log")
+    ax.set_xlabel(r"$\Omega = \omega_e / \Omega_0$")
+    ax.set_ylabel(ylabel)
+    ax.grid(True, which="both", alpha=0.3)
+    return fig, ax
+
+
+def plot_branches(branches, quantity: str = "amplitude", *, db: bool = False, ax=None, title=None, **kw):
+    """Overlay several branches (a list or dict); returns ``(fig, ax)``."""
+    items = list(branches.values()) if isinstance(branches, dict) else list(branches)
+    fig = None
+    for b in items:
+        fig, ax = plot_branch(b, quantity, db=db, ax=ax, **kw)
+    if title:
+        ax.set_title(title)
+    if len(items) > 1:
+        ax.legend(fontsize=8)
+    return fig, ax
+
+
+def plot_overview(branches, *, db: bool = True, title=None):
+    """2x2 panel: amplitude, E_k, <P_in>, <P_a>; returns ``(fig, axes)``."""
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7.5), sharex=True)
+    items = list(branches.values()) if isinstance(branches, dict) else list(branches)
+    for ax, q in zip(axes.flat, ("amplitude", "E_k", "P_in", "P_a")):
+        for b in items:
+            if getattr(b, q) is not None:
+                plot_branch(b, q, db=db and q in _POWER, ax=ax)
+        ax.set_title(q, fontsize=9)
+    axes.flat[0].legend(fontsize=8)
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    return fig, axes
