@@ -10,39 +10,56 @@ import numpy as np
 
 from . import __version__
 from .branch import Branch, Table
-from .config import Config, load_config
+from .config import SECTIONS, Config, load_config
+from .continuation.palc import continue_branch
 from .continuation.sweep import natural_sweep
-from .errors import ConvergenceError, InputError
+from .errors import ConvergenceError, InputError, Termination
 from .hb.first_harmonic import PaperFirstHarmonic
+from .hb.mdof_residual import MDOFHarmonicBalance
+from .hb.ship_residual import ShipHarmonicBalance
+from .models.mdof import duffing
 from .models.ship import (EquipmentParameters, IsolatorParameters, ShipModel, ShipParameters,
                           WaveParameters)
-from .options import NewtonOptions, SweepOptions
+from .options import ContinuationOptions, NewtonOptions, SweepOptions
 from .postprocess.power import peak_value, ship_power_flow
 
 
-def build_model(config) -> ShipModel:
-    """The model a config describes."""
+def build_model(config):
+    """The model a config describes (:class:`ShipModel` or :class:`MDOFModel`)."""
     cfg = load_config(config)
     s = cfg.sections
     if cfg.model == "ship":
         return ShipModel.from_parameters(
             ShipParameters(**s["ship"]), EquipmentParameters(**s["equipment"]),
             IsolatorParameters(**s["isolator"]), WaveParameters(**s["wave"]))
-    raise InputError("model", cfg.model, "this model is not available yet")
+    if cfg.model == "duffing":
+        return duffing(**s["duffing"])
+    raise InputError("model", cfg.model, f"use one of {list(SECTIONS)}")
 
 
-def build_system(config, *, method: str | None = None):
-    """The residual system (unknowns, R, Jacobians, observables) for a config."""
+def build_system(config, *, method: str | None = None, time_samples: int | None = None,
+                 quadrature: str = "auto"):
+    """The residual system (unknowns, R, Jacobians, observables) for a config.
+
+    ``method`` (default ``analysis.method``): ``"hbm"`` is the multi-harmonic
+    balance of :mod:`hbcont.hb.ship_residual`; ``"paper"`` the closed-form
+    first harmonic of the paper (H = 1 only).
+    """
     cfg = load_config(config)
     model = build_model(cfg)
+    H = cfg.analysis["harmonics"]
     method = method or cfg.analysis["method"]
-    if method == "paper" or cfg.analysis["harmonics"] == 1:
-        return ShipSystem(PaperFirstHarmonic(model))
-    raise InputError("analysis.harmonics", cfg.analysis["harmonics"], "harmonics > 1 is not available yet")
+    if cfg.model == "ship":
+        if method == "paper":
+            if H != 1:
+                raise InputError("analysis.method", "paper", "the paper's closed form has harmonics = 1 only")
+            return ShipSystem(PaperFirstHarmonic(model))
+        return ShipSystem(ShipHarmonicBalance(model, H, time_samples=time_samples, quadrature=quadrature))
+    return MDOFSystem(MDOFHarmonicBalance(model, H, time_samples=time_samples, quadrature=quadrature))
 
 
-class ShipSystem:
-    """A ship residual plus what a branch stores about each of its solutions."""
+class _System:
+    """A residual plus what a branch stores about each of its solutions."""
 
     def __init__(self, residual):
         self.res = residual
@@ -64,19 +81,37 @@ class ShipSystem:
             return self.res.candidate_starts(lam)
         return [self.res.initial_guess(lam)]
 
+    def coefficients(self, x):
+        return self.res.coefficients(x)
+
+
+class ShipSystem(_System):
+    """The ship residual (closed form or multi-harmonic) and its power flow."""
+
     def observables(self, x, Omega) -> dict:
         delta, force = self.res.to_harmonics(x, Omega)
         out = ship_power_flow(self.model, Omega, delta, force)
         out["peak"] = peak_value(delta)
         return out
 
-    def coefficients(self, x):
-        return self.res.coefficients(x)
-
     def attrs(self) -> dict:
         m = self.model
         return {"harmonics": self.harmonics, "p": m.p, "q": m.q, "Omega0": m.Omega0,
                 "power_scale": m.power_scale, "model": "ship", "hbcont_version": __version__}
+
+
+class MDOFSystem(_System):
+    """A generic MDOF residual; amplitude and peak of the first element coordinate."""
+
+    def observables(self, x, Omega) -> dict:
+        U, _ = self.res.to_harmonics(x, Omega)
+        out = {"amplitude": float(abs(U[0, 1])), "peak": peak_value(U[0])}
+        out.update(self.res.power_flow(x, Omega))
+        return out
+
+    def attrs(self) -> dict:
+        return {"harmonics": self.harmonics, "model": self.model.name, "Omega0": 1.0, "power_scale": 1.0,
+                "hbcont_version": __version__}
 
 
 def make_branch(system, lam, xs, *, name: str, kind: str, attrs: dict | None = None, **tables) -> Branch:
@@ -144,18 +179,49 @@ def sweep(config, direction: str = "up", step: float | None = None, *, name: str
 
 
 def trace(config, *, harmonics: int | None = None, omega_min: float | None = None, omega_max: float | None = None,
-          stability: bool = True, name: str | None = None, raise_on_failure: bool = True, should_stop=None,
+          stability: bool = True, name: str | None = None, direction: str = "up",
+          options: ContinuationOptions | None = None, raise_on_failure: bool = True, should_stop=None,
           **overrides) -> Branch:
-    """The response curve from omega_min to omega_max.
+    """The complete response curve from omega_min to omega_max by arclength continuation.
 
-    For now a fine naive up-sweep (step = sweep_step / 5); it cannot pass
-    folds.  ``stability`` is accepted for the API contract.
+    Passes through folds and follows unstable segments; folds are located
+    (``branch.folds``) and inserted as branch points.
+
+    Parameters
+    ----------
+    config : path, dict or Config
+    harmonics, omega_min, omega_max : overrides of the ``[analysis]`` keys
+    direction : "up" (start at omega_min) or "down" (start at omega_max)
+    options : ContinuationOptions, optional
+    raise_on_failure : raise :class:`ConvergenceError` (with the partial branch) if
+        the branch does not reach the end of the window
+
+    Returns
+    -------
+    Branch of kind ``"continuation"``.
     """
+    if direction not in ("up", "down"):
+        raise InputError("direction", direction, 'use "up" or "down"')
     cfg = load_config(config).with_overrides(harmonics=harmonics, omega_min=omega_min, omega_max=omega_max,
                                              **overrides)
-    step = cfg.analysis["sweep_step"] / 5.0
-    b = sweep(cfg, "up", step, name=name or "continuation", raise_on_failure=raise_on_failure,
-              should_stop=should_stop)
-    b.kind = "continuation"
-    b.attrs["method_note"] = "fine up-sweep"
-    return b
+    a = cfg.analysis
+    system = build_system(cfg)
+    opts = options or ContinuationOptions()
+    lam0, lam1 = (a["omega_min"], a["omega_max"]) if direction == "up" else (a["omega_max"], a["omega_min"])
+    result = None
+    for x0 in system.candidate_starts(lam0):
+        result = continue_branch(system, x0, lam0, lam1, options=opts, should_stop=should_stop)
+        if result.termination is not Termination.START_FAILED:
+            break
+    attrs = {"termination": result.termination.value, "message": result.message, "config": cfg.text,
+             "direction": direction, "counters": result.counters, "options": opts.to_dict()}
+    branch = make_branch(system, result.lam, result.x, name=name or "continuation", kind="continuation",
+                         attrs=attrs)
+    if result.folds:
+        idx = np.array([i for i, _ in result.folds], dtype=int)
+        branch.folds = Table(omega=np.array([f.lam for _, f in result.folds]), amplitude=branch.amplitude[idx],
+                             index=idx, precision=np.array([f.precision for _, f in result.folds]),
+                             status=np.array([f.status for _, f in result.folds], dtype=object))
+    if raise_on_failure and result.termination not in (Termination.REACHED_END, Termination.USER_STOP):
+        raise ConvergenceError(result.message, partial=branch)
+    return branch

@@ -105,3 +105,90 @@ class SweepOptions(_Options):
         _positive("sweep.step", self.step)
         _positive("sweep.same_rtol", self.same_rtol)
         _positive("sweep.jump_rtol", self.jump_rtol)
+
+
+@dataclass(frozen=True)
+class ContinuationOptions(_Options):
+    """Pseudo-arclength continuation (``hbcont.continuation.palc``).
+
+    Distances are measured in the scaled metric
+    ``|dy|^2 = |dx|^2 / sigma_x^2 + dlam^2 / lam_scale^2`` with
+    ``sigma_x = max(|x|_2, x_floor)`` updated at every accepted point
+    (``scaling="relative"``), so a step of ``ds`` changes the solution by about
+    ``ds`` relative to its size: branches whose amplitude spans decades take
+    steps in proportion to their *relative* change (see ``docs/continuation.md``).
+
+    Attributes
+    ----------
+    ds0, ds_min, ds_max : float
+        Initial, minimum and maximum step (defaults 0.01, 1e-7, 0.08).
+    max_steps : int
+        Step budget (default 5000).
+    predictor : {"tangent", "secant"}
+    corrector : {"keller", "moore-penrose"}
+        Keller: Newton on the hyperplane orthogonal to the tangent through the
+        predicted point; Moore–Penrose: the update is orthogonal to the
+        current null vector.
+    max_iter : int
+        Corrector iterations before the step is rejected (default 8).
+    target_iter : int
+        Iteration count the step control aims at (default 3).
+    max_contraction : float
+        Reject when |dy_{k+1}| / |dy_k| exceeds this (default 0.6).
+    max_angle : float
+        Reject when consecutive tangents differ by more than this [deg] (default 20).
+    step_growth, step_shrink : float
+        Largest growth factor after a good step (2.0) and factor after a rejection (0.5).
+    xtol : float
+        Corrector converged when the scaled update is below this (default 1e-10).
+    ftol : float
+        ... or the residual inf-norm below this (default 1e-13 times the residual scale).
+    detect_folds : bool
+        Detect and locate folds (default True).
+    fold_tol : float
+        Fold localisation tolerance on the update in lam (default 1e-12).
+    scaling : {"relative", "none"}
+    x_floor : float
+        Smallest sigma_x (default 1e-12).
+    lam_scale : float
+        Scale of the parameter in the metric (default 1.0).
+    """
+
+    ds0: float = 0.01
+    ds_min: float = 1e-7
+    ds_max: float = 0.08
+    max_steps: int = 5000
+    predictor: str = "tangent"
+    corrector: str = "keller"
+    max_iter: int = 8
+    target_iter: int = 3
+    max_contraction: float = 0.6
+    max_angle: float = 20.0
+    step_growth: float = 2.0
+    step_shrink: float = 0.5
+    xtol: float = 1e-10
+    ftol: float = 1e-13
+    detect_folds: bool = True
+    fold_tol: float = 1e-12
+    scaling: str = "relative"
+    x_floor: float = 1e-12
+    lam_scale: float = 1.0
+
+    def __post_init__(self):
+        for name in ("ds0", "ds_min", "ds_max", "max_contraction", "max_angle", "xtol", "ftol", "fold_tol",
+                     "x_floor", "lam_scale"):
+            _positive(f"continuation.{name}", getattr(self, name))
+        _check("continuation.ds_min", self.ds_min, self.ds_min <= self.ds0 <= self.ds_max,
+               f"need ds_min <= ds0 <= ds_max (ds0 = {self.ds0}, ds_max = {self.ds_max})")
+        _count("continuation.max_steps", self.max_steps, 1)
+        _count("continuation.max_iter", self.max_iter, 2)
+        _count("continuation.target_iter", self.target_iter, 1)
+        _check("continuation.predictor", self.predictor, self.predictor in ("tangent", "secant"),
+               'use "tangent" or "secant"')
+        _check("continuation.corrector", self.corrector, self.corrector in ("keller", "moore-penrose"),
+               'use "keller" or "moore-penrose"')
+        _check("continuation.scaling", self.scaling, self.scaling in ("relative", "none"),
+               'use "relative" or "none"')
+        _check("continuation.step_growth", self.step_growth, self.step_growth >= 1.0, "use a factor >= 1")
+        _check("continuation.step_shrink", self.step_shrink, 0.0 < self.step_shrink < 1.0, "use 0 < factor < 1")
+        _check("continuation.max_angle", self.max_angle, self.max_angle < 90.0, "use an angle below 90 degrees")

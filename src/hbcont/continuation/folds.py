@@ -1,0 +1,106 @@
+"""Fold (limit point) localisation by a minimally augmented system.
+
+At a fold of ``R(x, lam) = 0`` the Jacobian R_x is singular.  With bordering
+vectors b, c (the x-part of the tangent near the fold) the bordered systems
+
+    [R_x  b] [v]   [0]        [R_x^T  c] [w]   [0]
+    [c^T  0] [g] = [1],       [b^T    0] [g] = [1]
+
+define a scalar g(x, lam) that vanishes exactly where R_x is singular
+(Govaerts 2000, ch. 4).  Newton on ``R = 0, g = 0`` in (x, lam) needs
+
+    g_x = -w^T (R_x v)_x,   g_lam = -w^T (R_x v)_lam,
+
+obtained here from two extra linearisations at ``x +- eps v``:
+``w^T R_x(x +- eps v)`` gives g_x and ``w^T R_lam(x +- eps v)`` gives g_lam
+(central differences of the analytic Jacobian, error O(eps^2)).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass
+class FoldPoint:
+    """A located (or only bracketed) fold."""
+
+    x: np.ndarray
+    lam: float
+    null_vector: np.ndarray
+    precision: float        # last |d lam| of the Newton iteration (or bracket width)
+    status: str             # "located" | "bracketed"
+    evaluations: int = 0
+
+
+def _bordered(Jx, b, c):
+    n = Jx.shape[0]
+    M = np.zeros((n + 1, n + 1))
+    M[:n, :n] = Jx
+    M[:n, n] = b
+    M[n, :n] = c
+    e = np.zeros(n + 1)
+    e[n] = 1.0
+    vg = np.linalg.solve(M, e)
+    wg = np.linalg.solve(M.T, e)
+    return vg[:n], wg[:n], vg[n]
+
+
+def locate_fold(system, left, right, options, max_iter: int = 12) -> FoldPoint:
+    """Locate the fold between two branch points ``(x, lam, tangent)``.
+
+    The start is the point where the interpolated d lam / ds vanishes.  If
+    Newton on the augmented system fails or leaves the bracket, the
+    interpolated point is returned with status ``"bracketed"`` and the bracket
+    width as its precision.
+    """
+    (x0, l0, t0), (x1, l1, t1) = left, right
+    s = t0[-1] / (t0[-1] - t1[-1])
+    x = x0 + s * (x1 - x0)
+    lam = l0 + s * (l1 - l0)
+    tx = t0[:-1] + s * (t1[:-1] - t0[:-1])
+    b = c = tx / np.linalg.norm(tx)
+    evals = 0
+    scale = max(np.linalg.norm(x), options.x_floor)
+    bracket = abs(l1 - l0)
+    span = np.linalg.norm(x1 - x0) + abs(l1 - l0)
+    dlam = np.inf
+    v = b
+    for _ in range(max_iter):
+        r, Jx, Jl = system.linearize(x, lam, True)
+        evals += 1
+        try:
+            v, w, g = _bordered(Jx, b, c)
+        except np.linalg.LinAlgError:
+            break
+        eps = 1e-6 * scale / max(np.linalg.norm(v), 1e-300)
+        _, Jp, Jlp = system.linearize(x + eps * v, lam, True)
+        _, Jm, Jlm = system.linearize(x - eps * v, lam, True)
+        evals += 2
+        gx = -(w @ Jp - w @ Jm) / (2 * eps)
+        gl = -(w @ Jlp - w @ Jlm) / (2 * eps)
+        n = x.size
+        A = np.zeros((n + 1, n + 1))
+        A[:n, :n] = Jx
+        A[:n, n] = Jl
+        A[n, :n] = gx
+        A[n, n] = gl
+        try:
+            d = np.linalg.solve(A, -np.append(r, g))
+        except np.linalg.LinAlgError:
+            break
+        if not np.all(np.isfinite(d)):
+            break
+        x = x + d[:n]
+        lam = lam + d[n]
+        dlam = abs(d[n])
+        if np.linalg.norm(d) > 10.0 * span:
+            break  # wandered off the bracket
+        if dlam <= options.fold_tol * max(1.0, abs(lam)) and np.linalg.norm(d[:n]) <= 1e-10 * scale:
+            nv = v / np.linalg.norm(v)
+            if np.dot(nv, tx) < 0:
+                nv = -nv
+            return FoldPoint(x, float(lam), nv, float(dlam), "located", evals)
+    xs = x0 + s * (x1 - x0)
+    return FoldPoint(xs, float(l0 + s * (l1 - l0)), tx / np.linalg.norm(tx), float(bracket), "bracketed", evals)

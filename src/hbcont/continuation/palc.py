@@ -1,0 +1,259 @@
+"""Pseudo-arclength continuation of ``R(x, lam) = 0`` (Keller; Moore–Penrose option).
+
+Generic over the residual protocol: ``system.linearize(x, lam, need_lambda=True)``
+returns ``(R, dR/dx, dR/dlam)`` (n equations in n unknowns plus the
+parameter).  The method (Keller 1977; Allgower & Georg 1990, ch. 2; Seydel
+2010, ch. 4):
+
+* tangent ``t`` solves ``[R_x R_lam; c^T] t = e_{n+1}`` (c the previous tangent),
+  normalised in the scaled metric of :class:`hbcont.options.ContinuationOptions`;
+* predictor ``y + ds t`` (or the secant);
+* corrector: Newton on ``R(y) = 0`` and ``<t, y - y_pred> = 0`` (Keller), or
+  with the update kept orthogonal to the current null vector (Moore–Penrose);
+* step control from the corrector's iteration count and contraction, and from
+  the angle between consecutive tangents; bounded retries, then a
+  :class:`hbcont.errors.Termination` status.
+
+:class:`PALCStepper` is the stepping object; :func:`continue_branch` is the
+thin driver that adds the parameter window, fold handling and stopping.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import Termination
+from ..options import ContinuationOptions, NewtonOptions
+from ..solvers.newton import newton
+from .folds import FoldPoint, locate_fold
+
+
+class StepFailure(Exception):
+    """The step size fell below ``ds_min``; carries a message for the user."""
+
+
+@dataclass
+class ContinuationResult:
+    """Points of a continuation run, its folds and why it stopped."""
+
+    lam: np.ndarray
+    x: np.ndarray
+    tangent: np.ndarray
+    folds: list = field(default_factory=list)
+    termination: Termination = Termination.REACHED_END
+    message: str = ""
+    counters: dict = field(default_factory=dict)
+
+
+class PALCStepper:
+    """One pseudo-arclength step at a time.
+
+    Parameters
+    ----------
+    system : residual protocol (see module docstring)
+    x0, lam0 : a point on (or near) the branch; it is corrected at fixed lam0
+    direction : +1 or -1, the initial sign of d lam / ds
+    options : ContinuationOptions
+    """
+
+    def __init__(self, system, x0, lam0: float, *, direction: float = 1.0,
+                 options: ContinuationOptions = ContinuationOptions()):
+        self.system = system
+        self.opts = options
+        self.counters = {"steps": 0, "rejected": 0, "linearize": 0, "solves": 0}
+        start = newton(lambda z: self._lin(z, lam0, False)[:2], x0,
+                       NewtonOptions(xtol=options.xtol, ftol=options.ftol, max_iter=40))
+        if not start.converged:
+            raise StepFailure(f"the start point at lam = {lam0:.10g} did not converge ({start.message})")
+        self.x = start.x
+        self.lam = float(lam0)
+        r, Jx, Jl = self._lin(self.x, self.lam)
+        self.sigma = self._sigma(self.x)
+        c = np.zeros(self.x.size + 1)
+        c[-1] = float(np.sign(direction) or 1.0)
+        self.t = self._tangent(Jx, Jl, c)
+        if self.t[-1] * direction < 0:
+            self.t = -self.t
+        self.ds = options.ds0
+        self._prev = None  # previous point, for the secant predictor
+
+    # ------------------------------------------------------------ helpers
+    def _lin(self, x, lam, need_lambda=True):
+        self.counters["linearize"] += 1
+        return self.system.linearize(x, lam, need_lambda)
+
+    def _sigma(self, x) -> float:
+        if self.opts.scaling == "none":
+            return 1.0
+        return max(float(np.linalg.norm(x)), self.opts.x_floor)
+
+    def _weights(self, n) -> np.ndarray:
+        w = np.full(n + 1, 1.0 / self.sigma ** 2)
+        w[-1] = 1.0 / self.opts.lam_scale ** 2
+        return w
+
+    def norm(self, v) -> float:
+        """Scaled norm of a vector (dx, dlam)."""
+        return float(np.sqrt(np.sum(self._weights(v.size - 1) * v * v)))
+
+    def _tangent(self, Jx, Jl, c):
+        n = Jx.shape[0]
+        A = np.empty((n + 1, n + 1))
+        A[:n, :n] = Jx
+        A[:n, n] = Jl
+        A[n] = self._weights(n) * c
+        rhs = np.zeros(n + 1)
+        rhs[n] = 1.0
+        self.counters["solves"] += 1
+        t = np.linalg.solve(A, rhs)
+        t /= self.norm(t)
+        if np.dot(self._weights(n) * t, c) < 0:
+            t = -t
+        return t
+
+    # ------------------------------------------------------------ one step
+    def step(self):
+        """Advance by one accepted step; raises :class:`StepFailure` below ds_min."""
+        o = self.opts
+        while True:
+            ok, info = self._attempt(self.ds)
+            if ok:
+                break
+            self.counters["rejected"] += 1
+            self.ds *= o.step_shrink
+            if self.ds < o.ds_min:
+                raise StepFailure(f"step size {self.ds:.3g} fell below ds_min = {o.ds_min:g} at lam = "
+                                  f"{self.lam:.10g} ({info})")
+        y_old = np.append(self.x, self.lam)
+        x, lam, t, nit = info
+        self._prev = (y_old, self.t)
+        self.x, self.lam = x, lam
+        self.sigma = self._sigma(x)
+        self.t = t / self.norm(t)  # unit length in the metric of the new point
+        self.counters["steps"] += 1
+        factor = o.target_iter / max(nit, 1)
+        self.ds = min(o.ds_max, self.ds * min(o.step_growth, max(o.step_shrink, factor)))
+        return y_old
+
+    def _attempt(self, ds):
+        o = self.opts
+        n = self.x.size
+        y0 = np.append(self.x, self.lam)
+        if o.predictor == "secant" and self._prev is not None:
+            sec = y0 - self._prev[0]
+            direction = sec / self.norm(sec)
+        else:
+            direction = self.t
+        y_pred = y0 + ds * direction
+        w = self._weights(n)
+        y = y_pred.copy()
+        t_cur = direction.copy()
+        last = None
+        A = np.empty((n + 1, n + 1))
+        for it in range(o.max_iter + 1):
+            r, Jx, Jl = self._lin(y[:n], y[n])
+            if not np.all(np.isfinite(r)):
+                return False, "non-finite residual"
+            A[:n, :n] = Jx
+            A[:n, n] = Jl
+            if last is not None and (last <= o.xtol or np.max(np.abs(r)) <= o.ftol):
+                A[n] = w * self.t
+                t_new = self._tangent(Jx, Jl, self.t)
+                cosang = float(np.dot(w * t_new, self.t)) / self.norm(self.t)
+                if cosang < np.cos(np.radians(o.max_angle)):
+                    return False, f"tangent turned by {np.degrees(np.arccos(min(1.0, cosang))):.1f} deg"
+                return True, (y[:n], float(y[n]), t_new, it)
+            if o.corrector == "moore-penrose":
+                A[n] = w * t_cur
+                rhs = np.zeros(n + 1)
+                rhs[:n] = -r
+                try:
+                    dy = np.linalg.solve(A, rhs)
+                    tv = np.linalg.solve(A, np.eye(n + 1)[n])
+                except np.linalg.LinAlgError:
+                    return False, "singular corrector matrix"
+                t_cur = tv / self.norm(tv)
+            else:
+                A[n] = w * direction
+                rhs = np.empty(n + 1)
+                rhs[:n] = -r
+                rhs[n] = -np.dot(w * direction, y - y_pred)
+                try:
+                    dy = np.linalg.solve(A, rhs)
+                except np.linalg.LinAlgError:
+                    return False, "singular corrector matrix"
+            self.counters["solves"] += 1
+            size = self.norm(dy)
+            if not np.isfinite(size):
+                return False, "non-finite corrector update"
+            if last is not None and it >= 2 and size > o.max_contraction * last:
+                return False, f"corrector contraction {size / last:.2f} > {o.max_contraction}"
+            y = y + dy
+            last = size
+        return False, f"corrector did not converge in {o.max_iter} iterations"
+
+
+def _solve_at(system, x0, lam, opts: ContinuationOptions):
+    return newton(lambda z: system.linearize(z, lam, False)[:2], x0,
+                  NewtonOptions(xtol=opts.xtol, ftol=opts.ftol, max_iter=30))
+
+
+def continue_branch(system, x0, lam0: float, lam_end: float, *, options: ContinuationOptions = ContinuationOptions(),
+                    should_stop=None) -> ContinuationResult:
+    """Follow the branch through ``(x0, lam0)`` until lam leaves [lam0, lam_end].
+
+    Folds (sign changes of d lam / ds) are located by :func:`locate_fold` and
+    inserted into the point list, so that segments split exactly there.  The
+    last point is corrected onto ``lam = lam_end`` exactly.
+    """
+    lo, hi = min(lam0, lam_end), max(lam0, lam_end)
+    direction = 1.0 if lam_end >= lam0 else -1.0
+    try:
+        st = PALCStepper(system, x0, lam0, direction=direction, options=options)
+    except StepFailure as exc:
+        return ContinuationResult(np.zeros(0), np.zeros((0, np.size(x0))), np.zeros((0, np.size(x0) + 1)), [],
+                                  Termination.START_FAILED, f"{exc}; {Termination.START_FAILED.advice}", {})
+    lams, xs, ts, folds = [st.lam], [st.x], [st.t], []
+    term, msg = Termination.MAX_STEPS, ""
+    for _ in range(options.max_steps):
+        if should_stop is not None and should_stop():
+            term, msg = Termination.USER_STOP, f"stopped by the user at lam = {st.lam:.10g}"
+            break
+        try:
+            st.step()
+        except StepFailure as exc:
+            term, msg = Termination.DS_BELOW_MIN, f"{exc}; {Termination.DS_BELOW_MIN.advice}"
+            break
+        if options.detect_folds and np.sign(st.t[-1]) != np.sign(ts[-1][-1]) and st.t[-1] != 0:
+            fold = locate_fold(system, (xs[-1], lams[-1], ts[-1]), (st.x, st.lam, st.t), options)
+            st.counters["linearize"] += fold.evaluations
+            if lo <= fold.lam <= hi:
+                folds.append((len(xs), fold))
+                lams.append(fold.lam)
+                xs.append(fold.x)
+                ts.append(np.append(fold.null_vector, 0.0))
+        if st.lam > hi or st.lam < lo:
+            edge = hi if st.lam > hi else lo
+            s = (edge - lams[-1]) / (st.lam - lams[-1])
+            guess = xs[-1] + s * (st.x - xs[-1])
+            end = _solve_at(system, guess, edge, options)
+            if end.converged:
+                lams.append(edge)
+                xs.append(end.x)
+                ts.append(st.t)
+            where = "the end" if edge == (hi if direction > 0 else lo) else "the start side"
+            term = Termination.REACHED_END
+            msg = f"reached {where} of the window at lam = {edge:.10g}"
+            break
+        lams.append(st.lam)
+        xs.append(st.x)
+        ts.append(st.t)
+    else:
+        msg = f"used all {options.max_steps} steps at lam = {st.lam:.10g}; {Termination.MAX_STEPS.advice}"
+    counters = dict(st.counters)
+    counters["points"] = len(lams)
+    return ContinuationResult(np.array(lams), np.array(xs), np.array(ts), folds, term, msg, counters)
+
+
+__all__ = ["PALCStepper", "continue_branch", "ContinuationResult", "StepFailure", "FoldPoint"]

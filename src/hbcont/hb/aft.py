@@ -1,0 +1,159 @@
+"""Fourier coefficients of a nonlinear force and their Jacobian.
+
+For a signal ``u(theta)`` with real coefficients ``x`` (see
+:mod:`hbcont.hb.basis`) and a law ``f``, these classes return the coefficients
+``F`` of ``f(u(theta))``,
+
+    F_0 = (1/2pi) int f dtheta,  F_ak = (1/pi) int f cos k theta,  F_bk = (1/pi) int f sin k theta,
+
+and ``dF/dx`` (the integrals of ``f'(u) phi_i phi_j``).
+
+* :class:`UniformAFT` is the classical alternating frequency–time scheme on N
+  equidistant samples with ``numpy.fft.rfft``.  It is exact for polynomial
+  laws when N > (degree + 1) H, and converges only algebraically for kinked
+  laws: for ``u|u|^(e-1)`` the error falls like N^-(e+1).
+* :class:`ZeroCrossingQuadrature` integrates power laws piecewise between the
+  zero crossings of ``u``.  Between two simple zeros t0 < t1,
+  ``|u|^(e-1) = h(theta) (1 - tau^2)^(e-1)`` with h smooth and
+  ``theta = mid + half * tau``, so Gauss–Jacobi quadrature with weight
+  ``(1 - tau^2)^(e-1)`` integrates both ``f(u) phi`` and ``f'(u) phi_i phi_j``
+  with spectral accuracy, and the Jacobian stays finite for e < 1.  The zero
+  crossings move with x, but f vanishes there, so no boundary terms enter
+  dF/dx.
+"""
+from __future__ import annotations
+
+import numpy as np
+from scipy.special import roots_jacobi
+
+from .basis import HarmonicBasis
+
+
+def _projection_scale(H: int) -> np.ndarray:
+    s = np.full(2 * H + 1, 1.0 / np.pi)
+    s[0] = 0.5 / np.pi
+    return s
+
+
+class UniformAFT:
+    """AFT on the basis' N-point grid (exact for polynomial laws of low degree)."""
+
+    def __init__(self, basis: HarmonicBasis, law):
+        self.basis = basis
+        self.law = law
+
+    def evaluate(self, x, jacobian: bool = True):
+        b = self.basis
+        u = b.E @ x
+        F = b.P @ self.law.force(u)
+        if not jacobian:
+            return F, None
+        J = b.P @ (self.law.derivative(u)[:, None] * b.E)
+        return F, J
+
+
+class ZeroCrossingQuadrature:
+    """Piecewise Gauss–Jacobi quadrature of a power law between zero crossings.
+
+    Parameters
+    ----------
+    basis : HarmonicBasis
+        Supplies H and the sample grid used to bracket the zero crossings.
+    law : PowerLaw
+    nodes : int
+        Gauss–Jacobi nodes per interval between zero crossings (default 32).
+    """
+
+    newton_iterations = 12  # zero refinement; converges quadratically inside the bracket
+
+    def __init__(self, basis: HarmonicBasis, law, nodes: int = 32):
+        self.basis = basis
+        self.law = law
+        e = law.exponent
+        tau, w = roots_jacobi(nodes, e - 1.0, e - 1.0)
+        # weights for integrating g(u) phi directly: w (1 - tau^2)^(1 - e)
+        self._tau = tau
+        self._w = w * (1.0 - tau * tau) ** (1.0 - e)
+        self._scale = _projection_scale(basis.H)
+        self._grid = basis.theta
+        self._h = 2.0 * np.pi / basis.N
+
+    def zeros(self, x) -> np.ndarray:
+        """Sorted zero crossings of u in [0, 2pi) (simple zeros bracketed on the grid)."""
+        b = self.basis
+        u = b.E @ x
+        pos = u > 0
+        i = np.nonzero(pos != np.roll(pos, -1))[0]
+        if i.size == 0:
+            return i.astype(float)
+        ua, ub = u[i], u[(i + 1) % b.N]
+        lo = self._grid[i]
+        t = lo + self._h * ua / (ua - ub)
+        dx = b.D @ x
+        for _ in range(self.newton_iterations):
+            S = b.synthesis(t)
+            step = (S @ x) / (S @ dx)
+            t_new = np.clip(t - step, lo, lo + self._h)
+            done = np.max(np.abs(t_new - t)) < 1e-15
+            t = t_new
+            if done:
+                break
+        return t
+
+    def evaluate(self, x, jacobian: bool = True):
+        x = np.asarray(x, dtype=float)
+        t = self.zeros(x)
+        if t.size < 2:
+            return self._one_signed(x, jacobian)
+        ends = np.append(t[1:], t[0] + 2.0 * np.pi)
+        mid = 0.5 * (t + ends)
+        half = 0.5 * (ends - t)
+        theta = (mid[:, None] + half[:, None] * self._tau).ravel()
+        weight = (half[:, None] * self._w).ravel()
+        S = self.basis.synthesis(theta)
+        u = S @ x
+        Phi = S * self._scale
+        F = Phi.T @ (weight * self.law.force(u))
+        if not jacobian:
+            return F, None
+        J = (Phi * (weight * self.law.derivative(u))[:, None]).T @ S
+        return F, J
+
+    def _one_signed(self, x, jacobian):
+        """No zero crossing: the integrand is smooth; trapezoidal rule on the grid."""
+        b = self.basis
+        u = b.E @ x
+        F = b.P @ self.law.force(u)
+        if not jacobian:
+            return F, None
+        umax = np.max(np.abs(u))
+        floor = 1e-12 * umax if umax > 0 else 1e-300  # documented regularisation at u = 0
+        J = b.P @ (self.law.derivative(np.maximum(np.abs(u), floor))[:, None] * b.E)
+        return F, J
+
+
+class LinearLaw:
+    """``f(u) = c u``: exact in coefficient space, no sampling (F = c x, J = c I)."""
+
+    def __init__(self, basis: HarmonicBasis, coefficient: float):
+        self.coefficient = float(coefficient)
+        self._J = self.coefficient * np.eye(basis.size)
+
+    def evaluate(self, x, jacobian: bool = True):
+        return self.coefficient * np.asarray(x, dtype=float), (self._J if jacobian else None)
+
+
+def make_quadrature(basis: HarmonicBasis, law, method: str = "auto", nodes: int = 32):
+    """The quadrature for ``law``: exact for linear laws, uniform AFT for other
+    polynomial laws, zero-crossing Gauss–Jacobi otherwise.
+
+    ``method`` is ``"auto"``, ``"uniform"`` (force the N-point AFT) or
+    ``"zero-crossing"``.
+    """
+    if method == "auto" and getattr(law, "exponent", None) == 1.0:
+        return LinearLaw(basis, law.coefficient)
+    if method == "uniform" or (method == "auto" and law.smooth):
+        return UniformAFT(basis, law)
+    if method in ("auto", "zero-crossing"):
+        return ZeroCrossingQuadrature(basis, law, nodes)
+    raise ValueError(f"quadrature: {method!r} is not allowed; use 'auto', 'uniform' or 'zero-crossing'")

@@ -1,0 +1,169 @@
+"""Multi-harmonic balance of the ship model, condensed onto the isolator.
+
+The hull is linear, so at harmonic k its response to the wave and to the
+isolator force is given by the modal receptances H_n(k Omega) (see
+:meth:`hbcont.models.ShipModel.receptance`).  With complex harmonics Delta_k of
+the relative displacement and F_k of the nondimensional isolator force
+``f = 2 eta Delta'|Delta'|^(p-1) + Delta|Delta|^(q-1)`` (eq. 11), the equipment
+equation z'' = -f (eq. 10c) and the modal equations (10b) give, for k = 0..H,
+
+    R_k = -(k Omega)^2 Delta_k + D_k(Omega) F_k - delta_k1 Omega^2 w_k = 0,
+    D_k = 1 - (k Omega)^2 G(k Omega),   G(w) = sum_n gamma_n W_n(x_c)^2 H_n(w),
+    w = sum_n W_n(x_c) H_n(Omega) gQ_n(Omega)     (hull motion at x_c due to the wave alone).
+
+At k = 0 this is F_0 = 0 (no mean isolator force).  The unknowns are the
+2H+1 real coefficients of Delta only, whatever the number of hull modes; the
+receptance sums cost O(n_modes H) per frequency and are cached per Omega.
+At H = 1 with the closed-form force this is eq. (25) of the paper written in
+another (equivalent) combination of the same two equations.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..models.nonlinear import PowerLaw
+from ..models.ship import ShipModel
+from .aft import make_quadrature
+from .basis import HarmonicBasis
+
+
+class ShipHarmonicBalance:
+    """Residual ``R(x, Omega)`` with analytic ``dR/dx`` and ``dR/dOmega``.
+
+    Parameters
+    ----------
+    model : ShipModel
+    harmonics : int
+        H >= 1.
+    time_samples : int, optional
+        N of the sample grid (default ``max(64, 8 (2H+1))``); it brackets the
+        zero crossings and carries the uniform AFT.
+    quadrature : {"auto", "uniform", "zero-crossing"}
+        How power laws are integrated (:func:`hbcont.hb.aft.make_quadrature`).
+    nodes : int
+        Gauss–Jacobi nodes per interval between zero crossings (default 32).
+    """
+
+    def __init__(self, model: ShipModel, harmonics: int, *, time_samples: int | None = None,
+                 quadrature: str = "auto", nodes: int = 32):
+        self.model = model
+        self.harmonics = int(harmonics)
+        self.basis = HarmonicBasis(self.harmonics, time_samples or 0)
+        b = self.basis
+        self.n_unknowns = b.size
+        self.spring = make_quadrature(b, PowerLaw(1.0, model.q), quadrature, nodes)
+        self.damper = make_quadrature(b, PowerLaw(2.0 * model.eta, model.p), quadrature, nodes)
+        self._kk = b.k.astype(float)           # harmonic number per coefficient
+        self._kh = np.arange(b.H + 1, dtype=float)
+        self._gW2 = model.gamma * model.Wc ** 2
+        self._cache_omega = None
+        self.nfev = 0
+
+    # ------------------------------------------------------------ linear part
+    def _linear(self, Omega):
+        """Per-Omega pieces: s, D (complex per harmonic), wave vector, and their derivatives."""
+        if self._cache_omega == Omega:
+            return self._cache
+        m = self.model
+        kh = self._kh
+        w = kh * Omega
+        Hn = m.receptance(w)                              # (H+1, n)
+        G = Hn @ self._gW2
+        dH = Hn * Hn * (2.0 * w[:, None] - 1j * m.two_zeta_Xi)   # dH/dw
+        dG = dH @ self._gW2
+        D = 1.0 - w * w * G
+        dD = -2.0 * kh * w * G - w * w * kh * dG             # d/dOmega
+        gQ = m.wave_force(Omega)
+        dgQ = m.wave_force_derivative(Omega)
+        ww = np.sum(m.Wc * Hn[1] * gQ)
+        dww = np.sum(m.Wc * (dH[1] * gQ + Hn[1] * dgQ))
+        e = np.zeros(self.n_unknowns)
+        de = np.zeros(self.n_unknowns)
+        e1 = Omega ** 2 * ww
+        de1 = 2.0 * Omega * ww + Omega ** 2 * dww
+        e[1], e[2] = e1.real, -e1.imag
+        de[1], de[2] = de1.real, -de1.imag
+        s = -(self._kk * Omega) ** 2
+        ds = -2.0 * self._kk ** 2 * Omega
+        self._cache = (s, ds, D, dD, e, de)
+        self._cache_omega = Omega
+        return self._cache
+
+    @staticmethod
+    def _apply(D, F):
+        """Multiply harmonic k of the real coefficient rows of F by the complex D_k."""
+        out = np.empty_like(F)
+        out[0] = D[0].real * F[0]
+        Dr = D[1:].real
+        Di = D[1:].imag
+        if F.ndim == 2:
+            Dr = Dr[:, None]
+            Di = Di[:, None]
+        a, b = F[1::2], F[2::2]
+        out[1::2] = Dr * a + Di * b
+        out[2::2] = -Di * a + Dr * b
+        return out
+
+    # ------------------------------------------------------------ nonlinear part
+    def force(self, x, Omega, jacobian: bool = True):
+        """Coefficients of the isolator force, dF/dx and dF/dOmega."""
+        v = Omega * (self.basis.D @ x)
+        Fq, Jq = self.spring.evaluate(x, jacobian)
+        Fp, Jp = self.damper.evaluate(v, jacobian)
+        F = Fq + Fp
+        if not jacobian:
+            return F, None, None
+        Dx = self.basis.D @ x
+        J = Jq + Omega * (Jp @ self.basis.D)
+        dF = Jp @ Dx
+        return F, J, dF
+
+    # ------------------------------------------------------------ protocol
+    def residual(self, x, Omega):
+        self.nfev += 1
+        x = np.asarray(x, dtype=float)
+        s, _, D, _, e, _ = self._linear(Omega)
+        F, _, _ = self.force(x, Omega, jacobian=False)
+        return s * x + self._apply(D, F) - e
+
+    def linearize(self, x, Omega, need_lambda: bool = True):
+        self.nfev += 1
+        x = np.asarray(x, dtype=float)
+        s, ds, D, dD, e, de = self._linear(Omega)
+        F, JF, dF = self.force(x, Omega)
+        r = s * x + self._apply(D, F) - e
+        J = self._apply(D, JF)
+        J[np.diag_indices_from(J)] += s
+        if not need_lambda:
+            return r, J, None
+        dr = ds * x + self._apply(dD, F) + self._apply(D, dF) - de
+        return r, J, dr
+
+    def initial_guess(self, Omega):
+        """Linear response with the isolator replaced by unit stiffness and damping 2 eta."""
+        s, _, D, _, e, _ = self._linear(Omega)
+        x = np.zeros(self.n_unknowns)
+        Z = -Omega ** 2 + D[1] * (1.0 + 2j * self.model.eta * Omega)
+        d1 = complex(e[1], -e[2]) / Z
+        x[1], x[2] = d1.real, -d1.imag
+        return x
+
+    def candidate_starts(self, Omega):
+        """The linear start and every first-harmonic solution lifted to H harmonics."""
+        from .first_harmonic import PaperFirstHarmonic
+
+        starts = [self.initial_guess(Omega)]
+        for X in PaperFirstHarmonic(self.model).all_solutions(Omega):
+            x = np.zeros(self.n_unknowns)
+            x[1], x[2] = X[0], -X[1]
+            starts.append(x)
+        return starts
+
+    # ------------------------------------------------------------ results
+    def to_harmonics(self, x, Omega):
+        """Complex harmonics (Delta_k, F_k), k = 0..H."""
+        F, _, _ = self.force(np.asarray(x, dtype=float), Omega, jacobian=False)
+        return HarmonicBasis.to_complex(np.asarray(x)), HarmonicBasis.to_complex(F)
+
+    def coefficients(self, x):
+        return np.asarray(x, dtype=float)

@@ -1,0 +1,71 @@
+"""Nonlinear force laws of a scalar argument (a displacement or a velocity).
+
+Each law gives the force and its derivative on an array of samples; the
+harmonic-balance quadratures in :mod:`hbcont.hb.aft` turn them into Fourier
+coefficients.  A law is *smooth* when its force is a polynomial (then a
+uniform-grid AFT with enough samples is exact); otherwise the force has a
+kink or an infinite slope at zero and is integrated piecewise between the
+zero crossings (``docs/theory.md``, "Integrating power laws").
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError
+
+
+@dataclass(frozen=True)
+class PowerLaw:
+    """``f(u) = c u |u|^(e-1)`` for a real exponent e > 0 (sign-safe).
+
+    ``f'(u) = c e |u|^(e-1)``, infinite at u = 0 when e < 1.
+    """
+
+    coefficient: float
+    exponent: float
+
+    def __post_init__(self):
+        if not (np.isfinite(self.exponent) and 0 < self.exponent <= 10):
+            raise InputError("exponent", self.exponent, "use 0 < exponent <= 10")
+        if not np.isfinite(self.coefficient):
+            raise InputError("coefficient", self.coefficient, "use a finite number")
+
+    @property
+    def smooth(self) -> bool:
+        """True for odd integer exponents, where u|u|^(e-1) = u^e is a polynomial."""
+        e = self.exponent
+        return float(e).is_integer() and int(e) % 2 == 1
+
+    @property
+    def degree(self) -> int:
+        return int(self.exponent) if self.smooth else 0
+
+    def force(self, u):
+        e = self.exponent
+        if e == 1.0:
+            return self.coefficient * u
+        return self.coefficient * u * np.abs(u) ** (e - 1.0)
+
+    def derivative(self, u):
+        e = self.exponent
+        if e == 1.0:
+            return np.full_like(np.asarray(u, dtype=float), self.coefficient)
+        return self.coefficient * e * np.abs(u) ** (e - 1.0)
+
+
+@dataclass(frozen=True)
+class Cubic:
+    """``f(u) = c u^3`` (the Duffing spring); ``f'(u) = 3 c u^2``."""
+
+    coefficient: float
+
+    smooth = True
+    degree = 3
+
+    def force(self, u):
+        return self.coefficient * u * u * u
+
+    def derivative(self, u):
+        return 3.0 * self.coefficient * u * u
