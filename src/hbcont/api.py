@@ -10,7 +10,7 @@ import numpy as np
 
 from . import __version__
 from .branch import Branch, Table
-from .config import SECTIONS, Config, load_config
+from .config import SECTIONS, Config, config_from_text, load_config
 from .continuation.palc import continue_branch
 from .continuation.sweep import natural_sweep
 from .errors import ConvergenceError, InputError, Termination
@@ -83,6 +83,9 @@ class _System:
 
     def coefficients(self, x):
         return self.res.coefficients(x)
+
+    def from_coefficients(self, c):
+        return self.res.from_coefficients(c)
 
 
 class ShipSystem(_System):
@@ -178,6 +181,24 @@ def sweep(config, direction: str = "up", step: float | None = None, *, name: str
     return branch
 
 
+def _continuation_branch(system, cfg, result, *, name, direction, opts) -> Branch:
+    attrs = {"termination": result.termination.value, "message": result.message, "config": cfg.text,
+             "direction": direction, "counters": result.counters, "options": opts.to_dict()}
+    branch = make_branch(system, result.lam, result.x, name=name, kind="continuation", attrs=attrs)
+    if result.folds:
+        idx = np.array([i for i, _ in result.folds], dtype=int)
+        branch.folds = Table(omega=np.array([f.lam for _, f in result.folds]), amplitude=branch.amplitude[idx],
+                             index=idx, precision=np.array([f.precision for _, f in result.folds]),
+                             status=np.array([f.status for _, f in result.folds], dtype=object))
+    return branch
+
+
+def _check_result(branch, raise_on_failure):
+    if raise_on_failure and branch.termination not in (Termination.REACHED_END.value, Termination.USER_STOP.value):
+        raise ConvergenceError(branch.message, partial=branch)
+    return branch
+
+
 def trace(config, *, harmonics: int | None = None, omega_min: float | None = None, omega_max: float | None = None,
           stability: bool = True, name: str | None = None, direction: str = "up",
           options: ContinuationOptions | None = None, raise_on_failure: bool = True, should_stop=None,
@@ -213,15 +234,97 @@ def trace(config, *, harmonics: int | None = None, omega_min: float | None = Non
         result = continue_branch(system, x0, lam0, lam1, options=opts, should_stop=should_stop)
         if result.termination is not Termination.START_FAILED:
             break
-    attrs = {"termination": result.termination.value, "message": result.message, "config": cfg.text,
-             "direction": direction, "counters": result.counters, "options": opts.to_dict()}
-    branch = make_branch(system, result.lam, result.x, name=name or "continuation", kind="continuation",
-                         attrs=attrs)
-    if result.folds:
-        idx = np.array([i for i, _ in result.folds], dtype=int)
-        branch.folds = Table(omega=np.array([f.lam for _, f in result.folds]), amplitude=branch.amplitude[idx],
-                             index=idx, precision=np.array([f.precision for _, f in result.folds]),
-                             status=np.array([f.status for _, f in result.folds], dtype=object))
-    if raise_on_failure and result.termination not in (Termination.REACHED_END, Termination.USER_STOP):
-        raise ConvergenceError(result.message, partial=branch)
-    return branch
+    branch = _continuation_branch(system, cfg, result, name=name or "continuation", direction=direction, opts=opts)
+    return _check_result(branch, raise_on_failure)
+
+
+def resume(branch: Branch, *, options: ContinuationOptions | None = None, raise_on_failure: bool = True,
+           should_stop=None) -> Branch:
+    """Continue a stored continuation branch from its last point.
+
+    The step size and direction are those the interrupted run would have
+    used next, so an interrupted and resumed run gives the same branch as one
+    uninterrupted run.  A branch that already reached the end is returned as is.
+    """
+    if branch.kind != "continuation":
+        raise InputError("branch", branch.name, f"only continuation branches can be resumed (kind is {branch.kind!r})")
+    if branch.termination == Termination.REACHED_END.value:
+        return branch
+    if len(branch) < 2:
+        raise InputError("branch", branch.name, "needs at least two points to resume; rerun the trace")
+    cfg = config_from_text(branch.attrs.get("config", ""), source=f"branch {branch.name!r}")
+    system = build_system(cfg)
+    opts = options or ContinuationOptions(**{k: v for k, v in branch.attrs.get("options", {}).items()})
+    a = cfg.analysis
+    direction = branch.attrs.get("direction", "up")
+    lam_end = a["omega_max"] if direction == "up" else a["omega_min"]
+    x = [system.from_coefficients(c) for c in branch.coefficients[-2:]]
+    lam = branch.omega[-2:]
+    hint = np.append(x[1] - x[0], lam[1] - lam[0])
+    counters = branch.attrs.get("counters", {})
+    result = continue_branch(system, x[1], float(lam[1]), lam_end, options=opts, should_stop=should_stop,
+                             window=(a["omega_min"], a["omega_max"]), tangent_hint=hint,
+                             ds0=counters.get("last_ds"))
+    new = _continuation_branch(system, cfg, result, name=branch.name, direction=direction, opts=opts)
+    merged = concatenate(branch, new)
+    for key in ("steps", "rejected", "linearize", "solves"):
+        merged.attrs["counters"][key] = counters.get(key, 0) + result.counters.get(key, 0)
+    merged.attrs["counters"]["points"] = len(merged)
+    return _check_result(merged, raise_on_failure)
+
+
+def concatenate(first: Branch, second: Branch) -> Branch:
+    """``first`` followed by ``second`` without its first point (which repeats the last of ``first``)."""
+    n = len(first)
+    arrays = {k: np.concatenate([v, second.arrays[k][1:]]) for k, v in first.arrays.items() if k in second.arrays}
+
+    def cat(t1, t2, shift):
+        cols = {}
+        for c, v in t1.columns.items():
+            w = t2.columns.get(c, np.zeros(0, v.dtype))
+            cols[c] = np.concatenate([v, w + shift if c == "index" else w])
+        return Table(**cols)
+
+    attrs = dict(second.attrs)
+    attrs["counters"] = dict(second.attrs.get("counters", {}))
+    return Branch(name=first.name, kind=first.kind, omega=np.concatenate([first.omega, second.omega[1:]]),
+                  coefficients=np.concatenate([first.coefficients, second.coefficients[1:]]), arrays=arrays,
+                  folds=cat(first.folds, second.folds, n - 1), bifurcations=cat(first.bifurcations, second.bifurcations, n - 1),
+                  jumps=first.jumps, attrs=attrs)
+
+
+def compare(config, *, step: float | None = None, name: str = "continuation", raise_on_failure: bool = True,
+            should_stop=None, **overrides) -> dict:
+    """Continuation plus naive up and down sweeps, each sweep jump matched to a fold.
+
+    Returns a dict of three branches (``continuation``, ``sweep-up``,
+    ``sweep-down``).  The sweeps' ``jumps`` tables gain the columns
+    ``nearest_fold`` (Omega of the nearest located fold), ``fold_distance``
+    (0 when the fold lies inside the jump step, else its distance from the
+    step) and ``within_step`` (bool).
+    """
+    cfg = load_config(config).with_overrides(**overrides)
+    branches = {"continuation": trace(cfg, name=name, raise_on_failure=raise_on_failure, should_stop=should_stop)}
+    for direction in ("up", "down"):
+        b = sweep(cfg, direction, step, raise_on_failure=raise_on_failure, should_stop=should_stop)
+        b.jumps = match_jumps(b.jumps, branches["continuation"].folds)
+        branches[b.name] = b
+    return branches
+
+
+def match_jumps(jumps: Table, folds: Table) -> Table:
+    """Add the nearest fold to each sweep jump (see :func:`compare`)."""
+    cols = jumps.columns
+    n = len(jumps)
+    nearest = np.full(n, np.nan)
+    dist = np.full(n, np.nan)
+    for i in range(n):
+        a, b = sorted((cols["omega_before"][i], cols["omega_after"][i]))
+        if len(folds):
+            d = np.maximum(0.0, np.maximum(a - folds.omega, folds.omega - b))
+            mid = np.abs(folds.omega - 0.5 * (a + b))
+            j = int(np.lexsort((mid, d))[0])
+            nearest[i] = folds.omega[j]
+            dist[i] = d[j]
+    cols.update(nearest_fold=nearest, fold_distance=dist, within_step=(dist == 0))
+    return Table(**cols)

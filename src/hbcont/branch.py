@@ -121,14 +121,34 @@ class Branch:
     def success(self) -> bool:
         return self.attrs.get("termination") in ("reached-end", "event")
 
-    def jump_region(self):
-        """Omega interval in which the branch has several solutions, or None.
+    def solution_count(self, omega: float) -> int:
+        """How many points of the branch lie at ``omega`` (crossings of the vertical line)."""
+        d = np.asarray(self.omega) - omega
+        return int(np.count_nonzero(np.sign(d[:-1]) * np.sign(d[1:]) < 0) + np.count_nonzero(d == 0))
 
-        It spans the located folds: ``(min fold Omega, max fold Omega)``.
+    def jump_regions(self) -> list:
+        """Omega intervals in which the branch has several solutions.
+
+        Bounded by the located folds: between consecutive fold frequencies the
+        solution count is constant; intervals with a count above one are
+        merged when adjacent.
         """
         if len(self.folds) < 2:
-            return None
-        return float(np.min(self.folds.omega)), float(np.max(self.folds.omega))
+            return []
+        edges = np.unique(np.asarray(self.folds.omega, dtype=float))
+        regions = []
+        for a, b in zip(edges[:-1], edges[1:]):
+            if self.solution_count(0.5 * (a + b)) > 1:
+                if regions and regions[-1][1] == a:
+                    regions[-1][1] = b
+                else:
+                    regions.append([a, b])
+        return [(float(a), float(b)) for a, b in regions]
+
+    def jump_region(self):
+        """The hull of :meth:`jump_regions` ``(lowest, highest)``, or None."""
+        r = self.jump_regions()
+        return (r[0][0], r[-1][1]) if r else None
 
     def summary(self) -> dict:
         """Plain-data description used by ``hbcont info`` and the CLI summary."""
@@ -144,6 +164,5 @@ class Branch:
         out["folds"] = list(self.folds.rows())
         out["jumps"] = list(self.jumps.rows())
         out["bifurcations"] = list(self.bifurcations.rows())
-        jr = self.jump_region()
-        out["jump_region"] = list(jr) if jr else None
+        out["jump_regions"] = [list(r) for r in self.jump_regions()]
         return out

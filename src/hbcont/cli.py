@@ -71,16 +71,27 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", parser_class=_Parser)
 
     def common(sp, out_required=True):
-        sp.add_argument("config", help="TOML config file")
+        if out_required:
+            sp.add_argument("config", help="TOML config file")
+        else:
+            sp.add_argument("config", nargs="?", help="TOML config file")
         sp.add_argument("-o", "--output", required=out_required, help="output HDF5 file")
         sp.add_argument("--harmonics", type=_harmonics, help="number of harmonics H")
         sp.add_argument("--omega-min", type=_positive_float, help="lowest Omega")
         sp.add_argument("--omega-max", type=_positive_float, help="highest Omega")
         sp.add_argument("--name", help="branch name in the file")
 
-    t = sub.add_parser("trace", help="the response curve from omega_min to omega_max")
-    common(t)
+    t = sub.add_parser("trace", help="the response curve from omega_min to omega_max (arclength continuation)")
+    common(t, out_required=False)
     t.add_argument("--no-stability", action="store_true", help="skip stability")
+    t.add_argument("--direction", choices=("up", "down"), default="up", help="start at omega_min (up) or omega_max")
+    t.add_argument("--resume", metavar="FILE", help="continue the stored branch of FILE from its last point")
+
+    c = sub.add_parser("compare", help="continuation plus naive up and down sweeps, jumps matched to folds")
+    common(c)
+    c.add_argument("--step", type=_positive_float, help="sweep step (default analysis.sweep_step)")
+    c.add_argument("--figure", help="also write the comparison figure (PNG/PDF/SVG)")
+    c.add_argument("--quantity", choices=("amplitude", "peak", "E_k", "P_in", "P_a"), default="amplitude")
 
     s = sub.add_parser("sweep", help="naive up or down frequency sweep (the paper's method)")
     common(s)
@@ -139,11 +150,49 @@ class _Interrupted(Exception):
 
 def cmd_trace(args, stop):
     from . import api
+    if args.resume:
+        from .io.hdf5 import load
+        output = args.output or args.resume
+        stored = load(args.resume, args.name)
+        b = _run_branch(lambda st: api.resume(stored, should_stop=st), output, stop, "resume")
+        print(_one_line(b, output))
+        return
+    if not args.config or not args.output:
+        raise _UsageError("trace needs CONFIG and -o OUT.h5, or --resume FILE (see `hbcont trace --help`)")
     api.load_config(args.config)  # validate before anything else
     b = _run_branch(lambda st: api.trace(args.config, harmonics=args.harmonics, omega_min=args.omega_min,
                                          omega_max=args.omega_max, stability=not args.no_stability,
-                                         name=args.name, should_stop=st), args.output, stop, "trace")
+                                         name=args.name, direction=args.direction, should_stop=st),
+                    args.output, stop, "trace")
     print(_one_line(b, args.output))
+
+
+def cmd_compare(args, stop):
+    from . import api
+    from .io.hdf5 import save
+    branches = api.compare(args.config, step=args.step, harmonics=args.harmonics, omega_min=args.omega_min,
+                           omega_max=args.omega_max, name=args.name or "continuation", raise_on_failure=False,
+                           should_stop=stop)
+    save(list(branches.values()), args.output, append=True)
+    cont = branches["continuation"]
+    print(f"compare: continuation {len(cont)} points, {len(cont.folds)} folds; saved to {args.output}")
+    for key in ("sweep-up", "sweep-down"):
+        for j in branches[key].jumps.rows():
+            where = "inside the step" if j["within_step"] else f"{j['fold_distance']:.3g} outside the step"
+            print(f"  {key} jump between Omega = {j['omega_before']:.6g} and {j['omega_after']:.6g}: "
+                  f"nearest fold {j['nearest_fold']:.8g} ({where})")
+    if args.figure:
+        import matplotlib
+        matplotlib.use("Agg")
+        from .plotting import plot_comparison
+        fig, _ = plot_comparison(branches, args.quantity, title=Path(args.config).stem)
+        _atomic_savefig(fig, Path(args.figure))
+        print(f"  wrote {args.figure}")
+    failed = [b for b in branches.values() if not b.success and b.termination != "user-stop"]
+    if stop():
+        raise _Interrupted(f"compare interrupted; partial results saved to {args.output}")
+    if failed:
+        raise _Failure(f"{failed[0].name}: {failed[0].message}; partial results saved to {args.output}")
 
 
 def cmd_sweep(args, stop):
@@ -237,9 +286,8 @@ def _text_summary(s: dict, indent=""):
         lines.append(f"{indent}  power balance closes to {s['max_power_balance_error']:.2e} (relative, worst point)")
     for f in s.get("folds", []):
         lines.append(f"{indent}  fold at Omega = {f['omega']:.10g}, amplitude {f['amplitude']:.6g}")
-    if s.get("jump_region"):
-        a, b = s["jump_region"]
-        lines.append(f"{indent}  jump region (several solutions): Omega in [{a:.6g}, {b:.6g}]")
+    for a, b in s.get("jump_regions", []):
+        lines.append(f"{indent}  jump region (several solutions): Omega in [{a:.8g}, {b:.8g}]")
     for j in s.get("jumps", []):
         lines.append(f"{indent}  jump between Omega = {j['omega_before']:.6g} and {j['omega_after']:.6g}: "
                      f"amplitude {j['amplitude_before']:.4g} -> {j['amplitude_after']:.4g} ({j['cause']})")
@@ -248,7 +296,7 @@ def _text_summary(s: dict, indent=""):
     return "\n".join(lines)
 
 
-COMMANDS = {"trace": cmd_trace, "sweep": cmd_sweep, "run": cmd_run, "info": cmd_info, "plot": cmd_plot}
+COMMANDS = {"trace": cmd_trace, "compare": cmd_compare, "sweep": cmd_sweep, "run": cmd_run, "info": cmd_info, "plot": cmd_plot}
 
 
 def main(argv=None) -> int:

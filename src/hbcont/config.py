@@ -206,6 +206,15 @@ def parse_config(data: dict, *, text: str = "", source: str = "<dict>") -> Confi
     return Config(model, sections, text, source, data)
 
 
+def config_from_text(text: str, source: str = "<text>") -> Config:
+    """Parse and validate TOML text (as stored in HDF5 files)."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError("config", source, f"TOML syntax error: {exc}") from None
+    return parse_config(data, text=text, source=source)
+
+
 def load_config(source) -> Config:
     """Load a config from a path, a TOML string's parsed dict, or a :class:`Config`."""
     if isinstance(source, Config):
@@ -215,12 +224,7 @@ def load_config(source) -> Config:
     path = Path(source)
     if not path.is_file():
         raise InputError("config", str(source), "no such file; give the path of a TOML config")
-    text = path.read_text(encoding="utf-8")
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError("config", str(path), f"TOML syntax error: {exc}") from None
-    return parse_config(data, text=text, source=str(path))
+    return config_from_text(path.read_text(encoding="utf-8"), str(path))
 
 
 def to_toml(data: dict) -> str:

@@ -58,7 +58,7 @@ class PALCStepper:
     """
 
     def __init__(self, system, x0, lam0: float, *, direction: float = 1.0,
-                 options: ContinuationOptions = ContinuationOptions()):
+                 options: ContinuationOptions = ContinuationOptions(), tangent_hint=None, ds0: float | None = None):
         self.system = system
         self.opts = options
         self.counters = {"steps": 0, "rejected": 0, "linearize": 0, "solves": 0}
@@ -70,12 +70,16 @@ class PALCStepper:
         self.lam = float(lam0)
         r, Jx, Jl = self._lin(self.x, self.lam)
         self.sigma = self._sigma(self.x)
-        c = np.zeros(self.x.size + 1)
-        c[-1] = float(np.sign(direction) or 1.0)
-        self.t = self._tangent(Jx, Jl, c)
-        if self.t[-1] * direction < 0:
-            self.t = -self.t
-        self.ds = options.ds0
+        if tangent_hint is not None:
+            c = np.asarray(tangent_hint, dtype=float)
+            self.t = self._tangent(Jx, Jl, c)
+        else:
+            c = np.zeros(self.x.size + 1)
+            c[-1] = float(np.sign(direction) or 1.0)
+            self.t = self._tangent(Jx, Jl, c)
+            if self.t[-1] * direction < 0:
+                self.t = -self.t
+        self.ds = float(ds0) if ds0 is not None else options.ds0
         self._prev = None  # previous point, for the secant predictor
 
     # ------------------------------------------------------------ helpers
@@ -200,17 +204,20 @@ def _solve_at(system, x0, lam, opts: ContinuationOptions):
 
 
 def continue_branch(system, x0, lam0: float, lam_end: float, *, options: ContinuationOptions = ContinuationOptions(),
-                    should_stop=None) -> ContinuationResult:
-    """Follow the branch through ``(x0, lam0)`` until lam leaves [lam0, lam_end].
+                    should_stop=None, window=None, tangent_hint=None, ds0=None) -> ContinuationResult:
+    """Follow the branch through ``(x0, lam0)`` until lam leaves the window.
 
-    Folds (sign changes of d lam / ds) are located by :func:`locate_fold` and
-    inserted into the point list, so that segments split exactly there.  The
-    last point is corrected onto ``lam = lam_end`` exactly.
+    The window is ``[lam0, lam_end]`` (or ``window=(lo, hi)``).  Folds (sign
+    changes of d lam / ds) are located by :func:`locate_fold` and inserted into
+    the point list, so that segments split exactly there.  The last point is
+    corrected onto the window edge exactly.  ``tangent_hint`` and ``ds0``
+    restart a stored branch exactly where it stopped (resume).
     """
-    lo, hi = min(lam0, lam_end), max(lam0, lam_end)
+    lo, hi = window if window is not None else (min(lam0, lam_end), max(lam0, lam_end))
     direction = 1.0 if lam_end >= lam0 else -1.0
     try:
-        st = PALCStepper(system, x0, lam0, direction=direction, options=options)
+        st = PALCStepper(system, x0, lam0, direction=direction, options=options, tangent_hint=tangent_hint,
+                         ds0=ds0)
     except StepFailure as exc:
         return ContinuationResult(np.zeros(0), np.zeros((0, np.size(x0))), np.zeros((0, np.size(x0) + 1)), [],
                                   Termination.START_FAILED, f"{exc}; {Termination.START_FAILED.advice}", {})
@@ -253,6 +260,7 @@ def continue_branch(system, x0, lam0: float, lam_end: float, *, options: Continu
         msg = f"used all {options.max_steps} steps at lam = {st.lam:.10g}; {Termination.MAX_STEPS.advice}"
     counters = dict(st.counters)
     counters["points"] = len(lams)
+    counters["last_ds"] = st.ds
     return ContinuationResult(np.array(lams), np.array(xs), np.array(ts), folds, term, msg, counters)
 
 

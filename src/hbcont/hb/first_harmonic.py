@@ -198,6 +198,10 @@ class PaperFirstHarmonic:
         F1 = (self.lam_q * D ** (m.q - 1.0) + 2j * m.eta * self.lam_p * Omega ** m.p * D ** (m.p - 1.0)) * d1
         return np.array([0.0, d1]), np.array([0.0, F1])
 
+    def from_coefficients(self, c):
+        """Inverse of :meth:`coefficients`."""
+        return np.array([c[1], -c[2]], dtype=float)
+
     def coefficients(self, X):
         """hbcont ordering ``[a0, a1, b1]`` of the relative displacement Delta."""
         return np.array([0.0, X[0], -X[1]])

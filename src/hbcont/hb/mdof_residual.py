@@ -150,6 +150,9 @@ class MDOFHarmonicBalance:
     def coefficients(self, x):
         return np.asarray(x, dtype=float)
 
+    def from_coefficients(self, c):
+        return np.asarray(c, dtype=float)
+
     def power_flow(self, x, Omega) -> dict:
         """<P_in> = <f . y'>, absorbed by the nonlinear elements <P_a>, by C <P_fluid>, balance."""
         md = self.model

@@ -167,3 +167,6 @@ class ShipHarmonicBalance:
 
     def coefficients(self, x):
         return np.asarray(x, dtype=float)
+
+    def from_coefficients(self, c):
+        return np.asarray(c, dtype=float)

@@ -1,4 +1,5 @@
 """matplotlib figures of branches; imported only when plotting is asked for."""
+from .compare import plot_comparison
 from .frf import plot_branch, plot_branches, plot_overview, values
 
-__all__ = ["plot_branch", "plot_branches", "plot_overview", "values"]
+__all__ = ["plot_comparison", "plot_branch", "plot_branches", "plot_overview", "values"]
