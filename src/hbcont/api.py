@@ -20,7 +20,8 @@ from .hb.ship_residual import ShipHarmonicBalance
 from .models.mdof import duffing
 from .models.ship import (EquipmentParameters, IsolatorParameters, ShipModel, ShipParameters,
                           WaveParameters)
-from .options import ContinuationOptions, NewtonOptions, SweepOptions
+from .options import ContinuationOptions, NewtonOptions, StabilityOptions, SweepOptions
+from .stability.labels import StabilityResult, branch_stability, point_multipliers
 from .postprocess.power import peak_value, ship_power_flow
 
 
@@ -87,6 +88,14 @@ class _System:
     def from_coefficients(self, c):
         return self.res.from_coefficients(c)
 
+    def variational_system(self, x, lam, m_max=None):
+        """Linearised equations of motion about solution x (for Hill's method)."""
+        if hasattr(self.res, "variational_system"):
+            return self.res.variational_system(x, lam, m_max)
+        if getattr(self, "_hb", None) is None:  # the paper's closed form: same orbit, general residual
+            self._hb = ShipHarmonicBalance(self.model, self.harmonics)
+        return self._hb.variational_system(self.res.coefficients(x), lam, m_max)
+
 
 class ShipSystem(_System):
     """The ship residual (closed form or multi-harmonic) and its power flow."""
@@ -141,7 +150,8 @@ def _jump_table(result, branch_amp) -> Table:
 
 
 def sweep(config, direction: str = "up", step: float | None = None, *, name: str | None = None,
-          newton_options: NewtonOptions | None = None, raise_on_failure: bool = True,
+          newton_options: NewtonOptions | None = None, stability: bool = True,
+          stability_options: StabilityOptions | None = None, raise_on_failure: bool = True,
           should_stop=None, **overrides) -> Branch:
     """Naive frequency sweep (the paper's method), up or down.
 
@@ -176,21 +186,82 @@ def sweep(config, direction: str = "up", step: float | None = None, *, name: str
     branch.arrays["newton_iterations"] = result.newton_iterations.astype(float)
     if len(branch):
         branch.jumps = _jump_table(result, branch.amplitude)
+        if stability:
+            sopts = stability_options or StabilityOptions()
+            mus = [point_multipliers(system, x, w, sopts) for x, w in zip(result.x, result.lam)]
+            branch.arrays["stable"] = np.array([np.max(np.abs(m)) <= 1.0 + sopts.tol for m in mus])
+            branch.arrays["multipliers"] = np.array(mus)
     if raise_on_failure and result.termination.value not in ("reached-end", "user-stop"):
         raise ConvergenceError(result.message, partial=branch)
     return branch
 
 
-def _continuation_branch(system, cfg, result, *, name, direction, opts) -> Branch:
+def _continuation_branch(system, cfg, result, *, name, direction, opts, stability=True,
+                         stability_options: StabilityOptions | None = None) -> Branch:
+    lam, xs = list(result.lam), list(result.x)
+    fold_idx = [i for i, _ in result.folds]
+    fold_pts = [f for _, f in result.folds]
+    stab = None
+    bif_rows = []
+    if stability and len(lam):
+        sopts = stability_options or StabilityOptions()
+        stab = branch_stability(system, lam, xs, fold_idx, sopts, opts)
+        lam, xs, stab, fold_idx, bif_rows = _insert_bifurcations(system, lam, xs, stab, fold_idx, sopts)
     attrs = {"termination": result.termination.value, "message": result.message, "config": cfg.text,
              "direction": direction, "counters": result.counters, "options": opts.to_dict()}
-    branch = make_branch(system, result.lam, result.x, name=name, kind="continuation", attrs=attrs)
-    if result.folds:
-        idx = np.array([i for i, _ in result.folds], dtype=int)
-        branch.folds = Table(omega=np.array([f.lam for _, f in result.folds]), amplitude=branch.amplitude[idx],
-                             index=idx, precision=np.array([f.precision for _, f in result.folds]),
-                             status=np.array([f.status for _, f in result.folds], dtype=object))
+    branch = make_branch(system, lam, xs, name=name, kind="continuation", attrs=attrs)
+    if fold_idx:
+        idx = np.array(fold_idx, dtype=int)
+        branch.folds = Table(omega=np.array([f.lam for f in fold_pts]), amplitude=branch.amplitude[idx],
+                             index=idx, precision=np.array([f.precision for f in fold_pts]),
+                             status=np.array([f.status for f in fold_pts], dtype=object))
+    if stab is not None:
+        _attach_stability(branch, stab, bif_rows)
     return branch
+
+
+def _attach_stability(branch, stab, bif_rows):
+    branch.arrays["stable"] = np.asarray(stab.stable, dtype=bool)
+    branch.arrays["multipliers"] = stab.multipliers
+    if bif_rows:
+        idx = np.array([b["index"] for b in bif_rows], dtype=int)
+        branch.bifurcations = Table(omega=np.array([b["lam"] for b in bif_rows]), amplitude=branch.amplitude[idx],
+                                    index=idx, kind=np.array([b["kind"] for b in bif_rows], dtype=object),
+                                    status=np.array([b["status"] for b in bif_rows], dtype=object),
+                                    precision=np.array([b["precision"] for b in bif_rows]))
+
+
+def _insert_bifurcations(system, lam, xs, stab, fold_idx, sopts):
+    """Insert located non-fold bifurcation points into the point list (segments split there)."""
+    inserts = sorted((b for b in stab.bifurcations if b["kind"] != "fold"), key=lambda b: b["index"])
+    n_ins = np.zeros(len(lam) + 1, dtype=int)
+    for b in inserts:
+        n_ins[b["index"]:] += 1
+    new_lam, new_x, new_stable, new_mu = [], [], [], []
+    rows = []
+    k = 0
+    mu_cols = stab.multipliers.shape[1]
+    for i in range(len(lam)):
+        while k < len(inserts) and inserts[k]["index"] == i:
+            b = inserts[k]
+            rows.append(dict(b, index=len(new_lam)))
+            new_lam.append(b["lam"])
+            new_x.append(b["x"])
+            new_stable.append(False)
+            mu = point_multipliers(system, b["x"], b["lam"], sopts)
+            new_mu.append(np.pad(mu, (0, mu_cols - mu.size), constant_values=np.nan)[:mu_cols])
+            k += 1
+        new_lam.append(lam[i])
+        new_x.append(xs[i])
+        new_stable.append(bool(stab.stable[i]))
+        new_mu.append(stab.multipliers[i])
+    new_folds = [int(i + n_ins[i]) for i in fold_idx]
+    for b in stab.bifurcations:
+        if b["kind"] == "fold":
+            rows.append(dict(b, index=int(b["index"] + n_ins[b["index"]])))
+    rows.sort(key=lambda r: r["index"])
+    out = StabilityResult(np.array(new_stable), np.array(new_mu).reshape(len(new_lam), mu_cols), rows)
+    return new_lam, new_x, out, new_folds, rows
 
 
 def _check_result(branch, raise_on_failure):
@@ -201,8 +272,8 @@ def _check_result(branch, raise_on_failure):
 
 def trace(config, *, harmonics: int | None = None, omega_min: float | None = None, omega_max: float | None = None,
           stability: bool = True, name: str | None = None, direction: str = "up",
-          options: ContinuationOptions | None = None, raise_on_failure: bool = True, should_stop=None,
-          **overrides) -> Branch:
+          options: ContinuationOptions | None = None, stability_options: StabilityOptions | None = None,
+          raise_on_failure: bool = True, should_stop=None, **overrides) -> Branch:
     """The complete response curve from omega_min to omega_max by arclength continuation.
 
     Passes through folds and follows unstable segments; folds are located
@@ -234,7 +305,8 @@ def trace(config, *, harmonics: int | None = None, omega_min: float | None = Non
         result = continue_branch(system, x0, lam0, lam1, options=opts, should_stop=should_stop)
         if result.termination is not Termination.START_FAILED:
             break
-    branch = _continuation_branch(system, cfg, result, name=name or "continuation", direction=direction, opts=opts)
+    branch = _continuation_branch(system, cfg, result, name=name or "continuation", direction=direction, opts=opts,
+                                  stability=stability, stability_options=stability_options)
     return _check_result(branch, raise_on_failure)
 
 
@@ -265,7 +337,8 @@ def resume(branch: Branch, *, options: ContinuationOptions | None = None, raise_
     result = continue_branch(system, x[1], float(lam[1]), lam_end, options=opts, should_stop=should_stop,
                              window=(a["omega_min"], a["omega_max"]), tangent_hint=hint,
                              ds0=counters.get("last_ds"))
-    new = _continuation_branch(system, cfg, result, name=branch.name, direction=direction, opts=opts)
+    new = _continuation_branch(system, cfg, result, name=branch.name, direction=direction, opts=opts,
+                               stability=branch.stable is not None)
     merged = concatenate(branch, new)
     for key in ("steps", "rejected", "linearize", "solves"):
         merged.attrs["counters"][key] = counters.get(key, 0) + result.counters.get(key, 0)

@@ -192,3 +192,40 @@ class ContinuationOptions(_Options):
         _check("continuation.step_growth", self.step_growth, self.step_growth >= 1.0, "use a factor >= 1")
         _check("continuation.step_shrink", self.step_shrink, 0.0 < self.step_shrink < 1.0, "use 0 < factor < 1")
         _check("continuation.max_angle", self.max_angle, self.max_angle < 90.0, "use an angle below 90 degrees")
+
+
+@dataclass(frozen=True)
+class StabilityOptions(_Options):
+    """Stability of periodic solutions by Hill's method (``hbcont.stability``).
+
+    Attributes
+    ----------
+    harmonics : int or None
+        Harmonics of the Hill matrix; None (default) uses the H of the
+        solution, for which the Hill matrix at s = 0 is the harmonic-balance
+        Jacobian of the full system, so stability changes at folds coincide
+        with the located folds exactly.
+    sorting : {"imaginary", "symmetry"}
+        How the physical Floquet exponents are picked from the Hill spectrum:
+        the n with the smallest |Im s| (default), or the n whose eigenvectors
+        are most concentrated on the central harmonic (Lazarus & Thomas 2010).
+    tol : float
+        A solution is stable when every multiplier satisfies |mu| <= 1 + tol
+        (default 1e-7).
+    locate_tol : float
+        Bisection tolerance for period-doubling and Neimark–Sacker points, in
+        the chord parameter (default 1e-10).
+    """
+
+    harmonics: int | None = None
+    sorting: str = "imaginary"
+    tol: float = 1e-7
+    locate_tol: float = 1e-10
+
+    def __post_init__(self):
+        if self.harmonics is not None:
+            _count("stability.harmonics", self.harmonics, 0)
+        _check("stability.sorting", self.sorting, self.sorting in ("imaginary", "symmetry"),
+               'use "imaginary" or "symmetry"')
+        _positive("stability.tol", self.tol)
+        _positive("stability.locate_tol", self.locate_tol)

@@ -51,6 +51,13 @@ class UniformAFT:
         J = b.P @ (self.law.derivative(u)[:, None] * b.E)
         return F, J
 
+    def derivative_harmonics(self, x, m_max: int) -> np.ndarray:
+        """Complex Fourier coefficients h_m = (1/2pi) int f'(u) e^{-i m theta}, m = 0..m_max."""
+        b = self.basis
+        if b.N <= 2 * m_max:
+            raise ValueError(f"time_samples: N = {b.N} is too small for harmonics up to {m_max}; use N > {2 * m_max}")
+        return np.fft.rfft(self.law.derivative(b.E @ x))[:m_max + 1] / b.N
+
 
 class ZeroCrossingQuadrature:
     """Piecewise Gauss–Jacobi quadrature of a power law between zero crossings.
@@ -119,6 +126,29 @@ class ZeroCrossingQuadrature:
         J = (Phi * (weight * self.law.derivative(u))[:, None]).T @ S
         return F, J
 
+    def derivative_harmonics(self, x, m_max: int) -> np.ndarray:
+        """Complex Fourier coefficients h_m = (1/2pi) int f'(u) e^{-i m theta}, m = 0..m_max.
+
+        Integrable at the zero crossings for e < 1, so finite.
+        """
+        x = np.asarray(x, dtype=float)
+        t = self.zeros(x)
+        m = np.arange(m_max + 1)
+        if t.size < 2:
+            b = self.basis
+            u = b.E @ x
+            umax = np.max(np.abs(u))
+            floor = 1e-12 * umax if umax > 0 else 1e-300
+            g = self.law.derivative(np.maximum(np.abs(u), floor))
+            return (np.exp(-1j * np.outer(m, b.theta)) @ g) / b.N
+        ends = np.append(t[1:], t[0] + 2.0 * np.pi)
+        mid = 0.5 * (t + ends)
+        half = 0.5 * (ends - t)
+        theta = (mid[:, None] + half[:, None] * self._tau).ravel()
+        weight = (half[:, None] * self._w).ravel()
+        u = self.basis.synthesis(theta) @ x
+        return (np.exp(-1j * np.outer(m, theta)) @ (weight * self.law.derivative(u))) / (2.0 * np.pi)
+
     def _one_signed(self, x, jacobian):
         """No zero crossing: the integrand is smooth; trapezoidal rule on the grid."""
         b = self.basis
@@ -141,6 +171,11 @@ class LinearLaw:
 
     def evaluate(self, x, jacobian: bool = True):
         return self.coefficient * np.asarray(x, dtype=float), (self._J if jacobian else None)
+
+    def derivative_harmonics(self, x, m_max: int) -> np.ndarray:
+        h = np.zeros(m_max + 1, dtype=complex)
+        h[0] = self.coefficient
+        return h
 
 
 def make_quadrature(basis: HarmonicBasis, law, method: str = "auto", nodes: int = 32):

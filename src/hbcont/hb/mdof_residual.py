@@ -129,6 +129,34 @@ class MDOFHarmonicBalance:
         """The response of the linear part alone (nonlinear elements removed)."""
         return self._linear(Omega)[2].copy()
 
+    # ------------------------------------------------------------ stability
+    def variational_system(self, x, Omega, m_max: int | None = None):
+        """Linearised equations of motion about the orbit x; state ``[y, y']``."""
+        from ..stability.periodic import PeriodicLinearSystem
+
+        md, b = self.model, self.basis
+        n = md.ndof
+        m_max = 2 * self.harmonics if m_max is None else m_max
+        Minv = np.linalg.inv(md.M)
+        A0 = np.zeros((2 * n, 2 * n))
+        A0[:n, n:] = np.eye(n)
+        A0[n:, :n] = -Minv @ md.K
+        A0[n:, n:] = -Minv @ md.C
+        xs = np.asarray(x, dtype=float).reshape(self.m, b.size)
+        Bs, Rs, hs = [], [], []
+        for j, (disp, vel) in enumerate(self._elements):
+            Bcol = np.concatenate([np.zeros(n), -Minv @ self.Cd[j]])
+            for q in disp:
+                Bs.append(Bcol)
+                Rs.append(np.concatenate([self.Cd[j], np.zeros(n)]))
+                hs.append(q.derivative_harmonics(xs[j], m_max))
+            for q in vel:
+                Bs.append(Bcol)
+                Rs.append(np.concatenate([np.zeros(n), self.Cd[j]]))
+                hs.append(q.derivative_harmonics(Omega * (b.D @ xs[j]), m_max))
+        return PeriodicLinearSystem(A0, np.array(Bs).reshape(-1, 2 * n), np.array(Rs).reshape(-1, 2 * n),
+                                    np.array(hs).reshape(-1, m_max + 1), float(Omega))
+
     # ------------------------------------------------------------ results
     def to_harmonics(self, x, Omega):
         """Complex harmonics of the element coordinates and forces, each (m, H+1)."""

@@ -159,6 +159,44 @@ class ShipHarmonicBalance:
             starts.append(x)
         return starts
 
+    # ------------------------------------------------------------ stability
+    def variational_system(self, x, Omega, m_max: int | None = None):
+        """Linearised equations of motion about the orbit x (for Hill / Floquet).
+
+        State ``s = [Delta, q_0..q_{N-1}, Delta', q_0'..q_{N-1}']`` in time T.
+        The equipment row reads ``Delta'' + sum_n W_n q_n'' + f = 0`` and the
+        modal rows ``q_n'' + 2 xi_n Xi_n q_n' + Xi_n^2 q_n - gamma_n W_n f = gQ_n``,
+        so the mass matrix is ``[[1, W^T], [0, I]]``; the isolator force
+        linearises to ``k(t) dDelta + c(t) dDelta'`` with ``k = f_q'(Delta)``,
+        ``c = f_p'(Delta')`` (eq. 11).
+        """
+        from ..stability.periodic import PeriodicLinearSystem
+
+        m = self.model
+        x = np.asarray(x, dtype=float)
+        m_max = 2 * self.harmonics if m_max is None else m_max
+        nm = m.n_modes
+        nd = nm + 1
+        Minv = np.eye(nd)
+        Minv[0, 1:] = -m.Wc
+        K = np.diag(np.concatenate([[0.0], m.Xi ** 2]))
+        C = np.diag(np.concatenate([[0.0], m.two_zeta_Xi]))
+        A0 = np.zeros((2 * nd, 2 * nd))
+        A0[:nd, nd:] = np.eye(nd)
+        A0[nd:, :nd] = -Minv @ K
+        A0[nd:, nd:] = -Minv @ C
+        fvec = np.concatenate([[1.0], -m.gamma * m.Wc])
+        Bcol = np.zeros(2 * nd)
+        Bcol[nd:] = -Minv @ fvec
+        R_disp = np.zeros(2 * nd)
+        R_disp[0] = 1.0
+        R_vel = np.zeros(2 * nd)
+        R_vel[nd] = 1.0
+        hk = self.spring.derivative_harmonics(x, m_max)
+        hc = self.damper.derivative_harmonics(Omega * (self.basis.D @ x), m_max)
+        return PeriodicLinearSystem(A0, np.array([Bcol, Bcol]), np.array([R_disp, R_vel]), np.array([hk, hc]),
+                                    float(Omega))
+
     # ------------------------------------------------------------ results
     def to_harmonics(self, x, Omega):
         """Complex harmonics (Delta_k, F_k), k = 0..H."""

@@ -1,0 +1,157 @@
+"""Stability labels along a branch and the bifurcations between them.
+
+Every point gets its Floquet multipliers (Hill's method) and a label
+(stable when all |mu| <= 1 + tol).  Where the number of unstable
+multipliers changes between neighbouring points the change is classified by
+the multipliers that crossed the unit circle:
+
+* a real multiplier through +1 at a located fold: ``"fold"`` (the fold point
+  itself, already located to the continuation's fold tolerance);
+* a real multiplier through +1 away from a fold: ``"branch-point"``;
+* a real multiplier through -1: ``"period-doubling"``;
+* a complex pair: ``"neimark-sacker"``.
+
+Period-doubling, Neimark–Sacker and branch points are located by regula falsi
+on a test function along the chord between the two points, each trial point
+corrected onto the branch.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..options import ContinuationOptions, StabilityOptions
+from .hill import floquet_multipliers
+
+
+@dataclass
+class StabilityResult:
+    stable: np.ndarray
+    multipliers: np.ndarray
+    bifurcations: list = field(default_factory=list)   # dicts: index, lam, x, kind, status, precision
+
+
+def point_multipliers(system, x, lam, options: StabilityOptions):
+    H = system.harmonics if options.harmonics is None else options.harmonics
+    return floquet_multipliers(system.variational_system(x, lam, 2 * H), H, options.sorting)
+
+
+def _n_unstable(mu, tol):
+    return int(np.count_nonzero(np.abs(mu) > 1.0 + tol))
+
+
+def _crossing_kind(mu_a, mu_b, tol):
+    """Type of the multiplier(s) that crossed between two points."""
+    unstable_b = _n_unstable(mu_b, tol) > _n_unstable(mu_a, tol)
+    mu = mu_b if unstable_b else mu_a
+    out = mu[np.abs(mu) > 1.0 + tol]
+    if out.size == 0:
+        out = mu[:1]
+    c = out[np.argmin(np.abs(np.abs(out) - 1.0))]
+    if abs(c.imag) > 1e-6 * max(1.0, abs(c)):
+        return "neimark-sacker"
+    return "period-doubling" if c.real < 0 else "branch-point"
+
+
+def _test_value(mu, kind):
+    if kind == "neimark-sacker":
+        cpx = mu[np.abs(mu.imag) > 1e-9]
+        return float(np.max(np.abs(cpx)) - 1.0) if cpx.size else -1.0
+    real = mu[np.abs(mu.imag) <= 1e-9].real
+    if kind == "period-doubling":
+        neg = real[real < 0]
+        return float(np.max(-neg) - 1.0) if neg.size else -1.0
+    pos = real[real > 0]
+    return float(np.max(pos) - 1.0) if pos.size else -1.0
+
+
+def _correct_on_chord(system, ya, yb, s, copts):
+    """Point of the branch on the hyperplane orthogonal to the chord at ya + s (yb - ya)."""
+    n = ya.size - 1
+    d = yb - ya
+    yp = ya + s * d
+    y = yp.copy()
+    for _ in range(copts.max_iter * 2):
+        r, Jx, Jl = system.linearize(y[:n], y[n], True)
+        A = np.empty((n + 1, n + 1))
+        A[:n, :n] = Jx
+        A[:n, n] = Jl
+        A[n] = d
+        dy = np.linalg.solve(A, -np.append(r, np.dot(d, y - yp)))
+        y = y + dy
+        if np.linalg.norm(dy) <= copts.xtol * (np.linalg.norm(y) + copts.x_floor):
+            return y, True
+    return y, False
+
+
+def _locate(system, ya, yb, kind, options, copts):
+    """Regula falsi (Illinois variant) on the test function along the chord ya -> yb."""
+    def test(s):
+        y, _ = _correct_on_chord(system, ya, yb, s, copts)
+        return _test_value(point_multipliers(system, y[:-1], y[-1], options), kind), y
+
+    a, b = 0.0, 1.0
+    fa, y_a = test(a)
+    fb, y_b = test(b)
+    if fa * fb > 0:
+        return (y_a if abs(fa) < abs(fb) else y_b), "bracketed", 1.0
+    side = 0
+    y = y_a
+    for _ in range(80):
+        s = (a * fb - b * fa) / (fb - fa)
+        fs, y = test(s)
+        if fs == 0.0:
+            return y, "located", 0.0
+        if fs * fb > 0:
+            b, fb = s, fs
+            if side == -1:
+                fa *= 0.5
+            side = -1
+        else:
+            a, fa = s, fs
+            if side == 1:
+                fb *= 0.5
+            side = 1
+        if abs(b - a) <= options.locate_tol:
+            return y, "located", abs(b - a)
+    return y, "bracketed", abs(b - a)
+
+
+def branch_stability(system, lam, xs, fold_indices=(), options: StabilityOptions = StabilityOptions(),
+                     continuation_options: ContinuationOptions = ContinuationOptions()) -> StabilityResult:
+    """Multipliers, labels and located bifurcations for the points of a branch."""
+    lam = np.asarray(lam, dtype=float)
+    mus = [point_multipliers(system, x, w, options) for x, w in zip(xs, lam)]
+    k = max((m.size for m in mus), default=0)
+    M = np.full((len(mus), k), np.nan, dtype=complex)
+    for i, m in enumerate(mus):
+        M[i, :m.size] = m
+    nun = np.array([_n_unstable(m, options.tol) for m in mus], dtype=int)
+    folds = set(int(i) for i in fold_indices)
+    for i in folds:  # a fold point is marginal: label it with the unstable side
+        if 0 < i < len(nun) - 1:
+            nun[i] = max(nun[i - 1], nun[i + 1])
+    stable = nun == 0
+    bifs = []
+    for i in np.nonzero(nun[1:] != nun[:-1])[0]:
+        i = int(i)
+        if i in folds or i + 1 in folds:
+            j = i if i in folds else i + 1
+            bifs.append({"index": j, "lam": float(lam[j]), "x": np.asarray(xs[j]), "kind": "fold",
+                         "status": "located", "precision": 0.0})
+            continue
+        kind = _crossing_kind(mus[i], mus[i + 1], options.tol)
+        ya = np.append(xs[i], lam[i])
+        yb = np.append(xs[i + 1], lam[i + 1])
+        y, status, prec = _locate(system, ya, yb, kind, options, continuation_options)
+        bifs.append({"index": i + 1, "lam": float(y[-1]), "x": y[:-1], "kind": kind, "status": status,
+                     "precision": float(prec * abs(lam[i + 1] - lam[i]))})
+    # de-duplicate: a fold point changes the count on one side only
+    seen, unique = set(), []
+    for b in bifs:
+        key = (b["kind"], b["index"])
+        if key not in seen:
+            seen.add(key)
+            unique.append(b)
+    return StabilityResult(stable, M, unique)

@@ -1,0 +1,55 @@
+"""Linear time-periodic systems: the variational equations of a periodic orbit.
+
+The linearisation of the equations of motion about a periodic solution is
+
+    s' = A(t) s,   A(t) = A0 + sum_j B_j h_j(t) R_j^T,
+
+with a constant part A0 (the linear structure in first-order form) and one
+rank-one term per nonlinear force coefficient: ``h_j(t) = f'(u(t))`` is the
+derivative of an element law along the orbit (a stiffness for a spring, a
+damping for a damper), ``R_j`` picks the element coordinate (or its velocity)
+from the state and ``B_j`` spreads the force over the state derivatives.
+The coefficients are stored as complex Fourier coefficients
+``h_j(theta) = sum_{|m| <= 2H} h_jm e^{i m theta}``, theta = Omega t.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class PeriodicLinearSystem:
+    """``A(t) = A0 + sum_j B_j h_j(Omega t) R_j^T`` with period ``2 pi / Omega``.
+
+    Attributes
+    ----------
+    A0 : (n, n) array
+    B, R : (n_terms, n) arrays
+    h : (n_terms, m_max + 1) complex array, the coefficients h_m for m >= 0
+        (h_{-m} = conj(h_m))
+    Omega : float
+    """
+
+    A0: np.ndarray
+    B: np.ndarray
+    R: np.ndarray
+    h: np.ndarray
+    Omega: float
+
+    @property
+    def n(self) -> int:
+        return self.A0.shape[0]
+
+    @property
+    def period(self) -> float:
+        return 2.0 * np.pi / self.Omega
+
+    def matrix(self, t) -> np.ndarray:
+        """A(t) at times t (array): shape t.shape + (n, n)."""
+        t = np.asarray(t, dtype=float)
+        m = np.arange(self.h.shape[1])
+        ph = np.exp(1j * np.multiply.outer(t * self.Omega, m))           # (..., M)
+        c = 2.0 * np.real(ph @ self.h.T) - np.real(self.h[:, 0])        # (..., terms): h0 counted once
+        return self.A0 + np.einsum("...j,ja,jb->...ab", c, self.B, self.R)
