@@ -206,9 +206,10 @@ class StabilityOptions(_Options):
         Jacobian of the full system, so stability changes at folds coincide
         with the located folds exactly.
     sorting : {"imaginary", "symmetry"}
-        How the physical Floquet exponents are picked from the Hill spectrum:
-        the n with the smallest |Im s| (default), or the n whose eigenvectors
-        are most concentrated on the central harmonic (Lazarus & Thomas 2010).
+        How the physical Floquet exponents are picked from the Hill spectrum,
+        one copy per exponent: by the smallest |Im s| (default), or by the
+        eigenvectors centred on the central harmonic (Lazarus & Thomas 2010);
+        see :mod:`hbcont.stability.hill` for when each fails.
     tol : float
         A solution is stable when every multiplier satisfies |mu| <= 1 + tol
         (default 1e-7).

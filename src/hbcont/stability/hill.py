@@ -6,10 +6,22 @@ the Hill eigenproblem
 
     lambda S_j = sum_l A_{j-l} S_l - i j Omega S_j,     |j|, |l| <= H,
 
-of size n (2H+1).  Its spectrum holds each Floquet exponent of the truncated
-problem together with copies shifted by multiples of i Omega; n exponents are
-picked (by the smallest |Im lambda|, or by the eigenvectors concentrated on the
-central harmonic) and the Floquet multipliers are ``mu = exp(lambda 2 pi / Omega)``.
+of size n (2H+1).  If (lambda, S_j) is an eigenpair, so is
+(lambda - i k Omega, S_{j-k}): the spectrum holds each Floquet exponent of the
+truncated problem with copies shifted by multiples of i Omega (plus spurious
+eigenvalues of the truncation).  n exponents are picked, one copy per
+exponent: in order of smallest |Im lambda| ("imaginary", the default), or of
+eigenvectors centred on the central harmonic ("symmetry": smallest |energy-
+weighted harmonic centroid|, ties broken by the spread); a candidate that is a
+shifted copy of one already picked (exponent shifted by i k Omega, eigenvector
+shifted by k harmonics) is skipped.  Without that test the plain
+smallest-|Im| rule picks two copies of one exponent whenever a natural
+frequency exceeds H Omega (the hull modes at low Omega).  At H = 1 with an odd
+nonlinearity the central block decouples from the +-1 blocks and its
+eigenvectors look perfectly centred though they are the worse-truncated
+family, so "symmetry" is wrong there; hence the default.
+
+The Floquet multipliers are ``mu = exp(lambda 2 pi / Omega)``.
 References: Hill (1886); Lazarus & Thomas (2010), Comptes Rendus Mecanique 338;
 Peletan et al. (2013), Nonlinear Dynamics 71.
 """
@@ -19,12 +31,14 @@ import numpy as np
 
 from .periodic import PeriodicLinearSystem
 
+SAME_TOL = 1e-3      # relative tolerance for "exponents differ by i k Omega"
+OVERLAP_MIN = 0.9    # eigenvector overlap above which a shifted pair is a copy
+
 
 def _toeplitz(h: np.ndarray, H: int) -> np.ndarray:
     j = np.arange(-H, H + 1)
     d = j[:, None] - j[None, :]
-    full = np.where(d >= 0, h[np.abs(d)], np.conj(h[np.abs(d)]))
-    return full
+    return np.where(d >= 0, h[np.abs(d)], np.conj(h[np.abs(d)]))
 
 
 def hill_matrix(psys: PeriodicLinearSystem, H: int) -> np.ndarray:
@@ -41,6 +55,54 @@ def hill_matrix(psys: PeriodicLinearSystem, H: int) -> np.ndarray:
     return M
 
 
+def _centring(V, n, H):
+    """|harmonic centroid| of each eigenvector's energy, ties broken by its spread."""
+    energy = np.sum(np.abs(V.reshape(2 * H + 1, n, -1)) ** 2, axis=1)
+    total = np.sum(energy, axis=0)
+    j = np.arange(-H, H + 1)
+    return np.abs(j @ energy) / total + 1e-3 * (np.abs(j) @ energy) / total
+
+
+def _has_shifted_pair(lam, Omega):
+    """True when two exponents differ by a multiple of i Omega (possible copies)."""
+    r = lam - 1j * Omega * np.rint(lam.imag / Omega)
+    d = np.abs(r[:, None] - r[None, :])
+    np.fill_diagonal(d, np.inf)
+    return bool(np.any(d <= SAME_TOL * (np.abs(r)[:, None] + Omega)))
+
+
+def _is_copy(lam, Vb, i, p, Omega):
+    """Is eigenpair i the eigenpair p shifted by k harmonics, (lam_p - i k Omega, S_{j-k})?"""
+    k = int(np.rint((lam[p].imag - lam[i].imag) / Omega))
+    if abs(lam[i] + 1j * k * Omega - lam[p]) > SAME_TOL * (abs(lam[p]) + Omega):
+        return False
+    nb = Vb.shape[0]
+    if abs(k) >= nb:
+        return False
+    a = Vb[max(0, -k):nb - max(0, k), :, p]       # blocks j - k of the picked vector ...
+    b = Vb[max(0, k):nb - max(0, -k), :, i]       # ... against blocks j of the candidate
+    na, nbn = np.linalg.norm(a), np.linalg.norm(b)
+    if na == 0 or nbn == 0:
+        return False
+    return abs(np.vdot(a.ravel(), b.ravel())) / (na * nbn) > OVERLAP_MIN
+
+
+def _pick_distinct(lam, V, n, H, Omega, score):
+    """n eigenvalues in order of ``score``, skipping shifted copies of those picked.
+
+    Genuinely repeated exponents (such as the hull's equal heave and pitch
+    frequencies) have different eigenvectors and are kept.
+    """
+    Vb = V.reshape(2 * H + 1, n, -1)
+    picked = []
+    for i in np.argsort(score, kind="stable"):
+        if len(picked) == n:
+            break
+        if not any(_is_copy(lam, Vb, i, p, Omega) for p in picked):
+            picked.append(i)
+    return np.array(picked, dtype=int)
+
+
 def floquet_exponents(psys: PeriodicLinearSystem, H: int, sorting: str = "imaginary") -> np.ndarray:
     """The n Floquet exponents (time units of the model), sorted by real part, largest first."""
     n = psys.n
@@ -48,11 +110,12 @@ def floquet_exponents(psys: PeriodicLinearSystem, H: int, sorting: str = "imagin
     if sorting == "imaginary":
         lam = np.linalg.eigvals(M)
         pick = np.argsort(np.abs(lam.imag), kind="stable")[:n]
+        if _has_shifted_pair(lam[pick], psys.Omega):
+            lam, V = np.linalg.eig(M)
+            pick = _pick_distinct(lam, V, n, H, psys.Omega, np.abs(lam.imag))
     elif sorting == "symmetry":
         lam, V = np.linalg.eig(M)
-        central = V[H * n:(H + 1) * n, :]
-        weight = np.sum(np.abs(central) ** 2, axis=0) / np.sum(np.abs(V) ** 2, axis=0)
-        pick = np.argsort(-weight, kind="stable")[:n]
+        pick = _pick_distinct(lam, V, n, H, psys.Omega, _centring(V, n, H))
     else:
         raise ValueError(f"sorting: {sorting!r} is not allowed; use 'imaginary' or 'symmetry'")
     ex = lam[pick]

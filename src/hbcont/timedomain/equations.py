@@ -75,6 +75,11 @@ def _power_slope(v, e):
     return e * np.abs(v) ** (e - 1.0)
 
 
+def _odd_integer(e) -> bool:
+    """u|u|^(e-1) is the polynomial u^e (smooth) exactly for odd integers e."""
+    return float(e).is_integer() and int(e) % 2 == 1
+
+
 def _time_mean(u) -> float:
     """Mean over equidistant samples of one period (the periodic trapezoidal rule)."""
     return float(np.mean(u))
@@ -194,6 +199,17 @@ class ShipODE:
         J[1] = -df - self._W[:, 0] @ dacc
         return J
 
+    @property
+    def kinks(self) -> np.ndarray:
+        """Rows g with ``g @ s`` = an argument at which the vector field is not smooth.
+
+        Delta when q is not an odd integer, Delta' when p is not (and eta > 0);
+        shape (k, size), k = 0..2.  The integrators stop at their zero crossings.
+        """
+        m = self.model
+        rows = [i for i, (e, on) in enumerate(((m.q, True), (m.p, m.eta > 0.0))) if on and not _odd_integer(e)]
+        return np.eye(self.size)[rows]
+
     # ------------------------------------------------------------ outputs
     @property
     def n_outputs(self) -> int:
@@ -227,7 +243,9 @@ class ShipODE:
         -------
         dict with the harmonic-balance keys (:func:`hbcont.postprocess.power.ship_power_flow`):
         ``amplitude`` = |Delta_1|, ``peak`` = max |Delta|, ``E_k`` = Omega^2 |Z_1|^2 / 2 with
-        Z_1 the first harmonic of z, ``P_in`` = <sum_n g_n q_n' / gamma_n>,
+        Z_1 the first harmonic of z, taken as F_1 / Omega^2 from z'' = -f (eq. 10c): z
+        itself is the small difference of Delta and the hull motion, which would cost
+        digits (the reason the paper introduces eq. 10c), ``P_in`` = <sum_n g_n q_n' / gamma_n>,
         ``P_a`` = <f Delta'>, ``P_fluid`` = <sum_n (2 xi_n Xi_n / gamma_n) q_n'^2> and
         ``balance`` = (P_in - P_a - P_fluid) / |P_in|; powers in units of M a^2 Omega0^3.
         Time averages are sample means (spectrally accurate for periodic samples).
@@ -239,13 +257,14 @@ class ShipODE:
         P_in = _time_mean(np.sum(loads * self._inv_gamma * dq, axis=0))
         P_a = _time_mean(self.isolator_force(S[0], S[1]) * S[1])
         P_fluid = _time_mean(np.sum(self._diss * dq * dq, axis=0))
-        Z = fourier_coefficients(self.equipment_displacement(S), 1)
+        f = self.isolator_force(S[0], S[1])
+        F = fourier_coefficients(f, 1)             # z'' = -f  =>  Z_1 = F_1 / Omega^2
         c = np.atleast_2d(coefficients)
         scale = max(abs(P_in), np.finfo(float).tiny)
         return {
             "amplitude": float(np.hypot(c[0, 1], c[0, 2])),
             "peak": periodic_peak(S[0]),
-            "E_k": float(0.5 * Omega ** 2 * (Z[1] ** 2 + Z[2] ** 2)),
+            "E_k": float(0.5 * (F[1] ** 2 + F[2] ** 2) / Omega ** 2),
             "P_in": P_in,
             "P_a": P_a,
             "P_fluid": P_fluid,
@@ -424,6 +443,25 @@ class MDOFODE:
                 slope = np.array([float(law.derivative(np.atleast_1d(ui))[0]) for law, ui in zip(laws, u)])
                 J[n:, sl] -= (B * slope) @ D
         return J
+
+    @property
+    def kinks(self) -> np.ndarray:
+        """Rows g with ``g @ s`` = the argument of a non-smooth element law, (k, size).
+
+        An element is non-smooth unless its law says ``smooth`` (polynomial laws:
+        :class:`~hbcont.models.nonlinear.Cubic`, odd-integer power laws).
+        """
+        n = self.n_dof
+        rows = []
+        for e in self.model.elements:
+            if getattr(e.law, "smooth", False):
+                continue
+            g = np.zeros(self.size)
+            sl = slice(0, n) if e.on == "displacement" else slice(n, 2 * n)
+            g[sl] = e.direction
+            if not any(np.array_equal(g, r) for r in rows):
+                rows.append(g)
+        return np.array(rows, dtype=float).reshape(len(rows), self.size)
 
     # ------------------------------------------------------------ outputs
     @property
