@@ -23,6 +23,7 @@ from .models.ship import (EquipmentParameters, IsolatorParameters, ShipModel, Sh
 from .options import ContinuationOptions, NewtonOptions, StabilityOptions, SweepOptions
 from .stability.labels import StabilityResult, branch_stability, point_multipliers
 from .postprocess.power import peak_value, ship_power_flow
+from .solvers.newton import newton
 
 
 def build_model(config):
@@ -124,6 +125,37 @@ class MDOFSystem(_System):
     def attrs(self) -> dict:
         return {"harmonics": self.harmonics, "model": self.model.name, "Omega0": 1.0, "power_scale": 1.0,
                 "hbcont_version": __version__}
+
+
+def solve(config, omega: float, *, x0=None, stability: bool = True, name: str = "point",
+          newton_options: NewtonOptions | None = None, **overrides) -> Branch:
+    """All solutions at one frequency reachable from the standard starts, as a one-point-per-solution Branch.
+
+    Newton is started from ``x0`` if given, else from every candidate start
+    (the linear response and, for the ship, every exact first-harmonic
+    solution); distinct converged solutions are returned sorted by amplitude.
+    """
+    cfg = load_config(config).with_overrides(**overrides)
+    system = build_system(cfg)
+    opts = newton_options or NewtonOptions()
+    starts = [np.asarray(x0, dtype=float)] if x0 is not None else system.candidate_starts(omega)
+    sols = []
+    for s0 in starts:
+        r = newton(lambda z: system.linearize(z, omega, False)[:2], s0, opts,
+                   residual=lambda z: system.residual(z, omega))
+        if r.converged and not any(np.allclose(r.x, s, rtol=1e-8, atol=1e-14) for s in sols):
+            sols.append(r.x)
+    if not sols:
+        raise ConvergenceError(f"Newton found no solution at Omega = {omega:.10g}; give x0 or trace the branch")
+    sols.sort(key=lambda z: np.linalg.norm(z))
+    attrs = {"termination": Termination.REACHED_END.value, "message": f"{len(sols)} solution(s)", "config": cfg.text}
+    b = make_branch(system, [omega] * len(sols), sols, name=name, kind="points", attrs=attrs)
+    if stability:
+        sopts = StabilityOptions()
+        mus = [point_multipliers(system, x, omega, sopts) for x in sols]
+        b.arrays["stable"] = np.array([np.max(np.abs(m)) <= 1.0 + sopts.tol for m in mus])
+        b.arrays["multipliers"] = np.array(mus)
+    return b
 
 
 def make_branch(system, lam, xs, *, name: str, kind: str, attrs: dict | None = None, **tables) -> Branch:

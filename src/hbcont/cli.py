@@ -118,6 +118,17 @@ def build_parser() -> argparse.ArgumentParser:
 # ------------------------------------------------------------------ commands
 
 
+def _check_output(path, suffixes=(".h5", ".hdf5")):
+    """Reject an unusable output path before any computation."""
+    if path is None:
+        return
+    p = Path(path)
+    if p.is_dir():
+        raise _UsageError(f"-o {path}: is a directory; give a file name such as {p / 'out.h5'}")
+    if p.suffix.lower() not in suffixes:
+        raise _UsageError(f"-o {path}: use a file name ending in {' or '.join(suffixes)}")
+
+
 def _save_partial(branch, output, config_text=None):
     from .io.hdf5 import save
     save(branch, output, config_text=config_text, append=True)
@@ -159,6 +170,7 @@ def cmd_trace(args, stop):
         return
     if not args.config or not args.output:
         raise _UsageError("trace needs CONFIG and -o OUT.h5, or --resume FILE (see `hbcont trace --help`)")
+    _check_output(args.output)
     api.load_config(args.config)  # validate before anything else
     b = _run_branch(lambda st: api.trace(args.config, harmonics=args.harmonics, omega_min=args.omega_min,
                                          omega_max=args.omega_max, stability=not args.no_stability,
@@ -170,6 +182,9 @@ def cmd_trace(args, stop):
 def cmd_compare(args, stop):
     from . import api
     from .io.hdf5 import save
+    _check_output(args.output)
+    if args.figure:
+        _check_output(args.figure, (".png", ".pdf", ".svg"))
     branches = api.compare(args.config, step=args.step, harmonics=args.harmonics, omega_min=args.omega_min,
                            omega_max=args.omega_max, name=args.name or "continuation", raise_on_failure=False,
                            should_stop=stop)
@@ -197,6 +212,7 @@ def cmd_compare(args, stop):
 
 def cmd_sweep(args, stop):
     from . import api
+    _check_output(args.output)
     b = _run_branch(lambda st: api.sweep(args.config, args.direction, args.step, name=args.name,
                                          harmonics=args.harmonics, omega_min=args.omega_min,
                                          omega_max=args.omega_max, should_stop=st), args.output, stop, "sweep")
@@ -243,6 +259,7 @@ def cmd_plot(args, stop):
     from .plotting import plot_branches
     import matplotlib
     matplotlib.use("Agg")
+    _check_output(args.output, (".png", ".pdf", ".svg"))
     branches = load_all(args.file)
     if args.branch:
         missing = [n for n in args.branch if n not in branches]
@@ -305,8 +322,7 @@ def main(argv=None) -> int:
     try:
         args = parser.parse_args(argv)
         if not args.command:
-            parser.print_help()
-            return EXIT_INPUT
+            raise _UsageError(f"give a command: one of {', '.join(COMMANDS)} (see `hbcont --help`)")
         stop.install()
         COMMANDS[args.command](args, stop)
         return EXIT_OK

@@ -180,7 +180,7 @@ def parse_config(data: dict, *, text: str = "", source: str = "<dict>") -> Confi
     if not isinstance(data, dict):
         raise InputError("config", type(data).__name__, "expected a table of sections")
     model = data.get("model", "ship")
-    if model not in SECTIONS:
+    if not isinstance(model, str) or model not in SECTIONS:
         raise InputError("model", model, f"use one of {list(MODELS)}")
     schema = SECTIONS[model]
     for s in data:
@@ -224,7 +224,11 @@ def load_config(source) -> Config:
     path = Path(source)
     if not path.is_file():
         raise InputError("config", str(source), "no such file; give the path of a TOML config")
-    return config_from_text(path.read_text(encoding="utf-8"), str(path))
+    try:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError:
+        raise InputError("config", str(path), "not a UTF-8 text file; give a TOML config") from None
+    return config_from_text(text, str(path))
 
 
 def to_toml(data: dict) -> str:

@@ -72,7 +72,7 @@ def save(branches, path, *, config_text: str | None = None, append: bool = False
             mode = "r+"
         else:
             mode = "w"
-        with h5py.File(tmp, mode) as f:
+        with h5py.File(tmp, mode, track_order=True) as f:
             if config_text is None:
                 config_text = next((b.attrs.get("config") for b in items.values() if b.attrs.get("config")), "")
             f.attrs["hbcont_version"] = __version__
@@ -80,7 +80,7 @@ def save(branches, path, *, config_text: str | None = None, append: bool = False
             f.attrs["created"] = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
             if config_text or "config" not in f.attrs:
                 f.attrs["config"] = config_text or ""
-            group = f.require_group("branches")
+            group = f["branches"] if "branches" in f else f.create_group("branches", track_order=True)
             for name, b in items.items():
                 if name in group:
                     del group[name]

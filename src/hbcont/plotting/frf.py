@@ -65,7 +65,12 @@ def _segments(branch):
 
 def plot_branch(branch, quantity: str = "amplitude", *, db: bool = False, ax=None, label=None, color=None,
                 log=None, mark_folds: bool = True, **line_kw):
-    """Plot one branch against Omega; returns ``(fig, ax)``."""
+    """Plot one branch against Omega; returns ``(fig, ax)``.
+
+    ``linestyle`` styles the stable (or, without stability, alternate) segments
+    and ``unstable_linestyle`` (default dashed) the others; further keywords go
+    to ``Axes.plot``.
+    """
     import matplotlib.pyplot as plt
 
     if ax is None:
@@ -75,10 +80,11 @@ def plot_branch(branch, quantity: str = "amplitude", *, db: bool = False, ax=Non
     y, ylabel = values(branch, quantity, db)
     w = np.asarray(branch.omega)
     color = color or ax._get_lines.get_next_color()
+    styles = (line_kw.pop("linestyle", line_kw.pop("ls", "-")), line_kw.pop("unstable_linestyle", "--"))
     first = True
     for a, b, solid in _segments(branch):
-        ax.plot(w[a:b], y[a:b], "-" if solid else "--", color=color, label=(label or branch.name) if first else None,
-                **line_kw)
+        ax.plot(w[a:b], y[a:b], linestyle=styles[0] if solid else styles[1], color=color,
+                label=(label or branch.name) if first else None, **line_kw)
         first = False
     if mark_folds and len(branch.folds):
         fi = np.clip(np.asarray(branch.folds.index, dtype=int), 0, len(w) - 1)

@@ -100,6 +100,9 @@ def _pick_distinct(lam, V, n, H, Omega, score):
             break
         if not any(_is_copy(lam, Vb, i, p, Omega) for p in picked):
             picked.append(i)
+    if len(picked) < n:  # (nearly) defective spectra: fill up in score order
+        rest = [i for i in np.argsort(score, kind="stable") if i not in picked]
+        picked.extend(rest[:n - len(picked)])
     return np.array(picked, dtype=int)
 
 

@@ -77,6 +77,128 @@ def ivp_settings(ode, method, rtol, atol, max_step) -> dict:
     return kw
 
 
+class _Crossing:
+    """Terminal solve_ivp event ``g @ y = 0`` in one direction."""
+
+    terminal = True
+
+    def __init__(self, g: np.ndarray, direction: float):
+        self.g = g
+        self.direction = float(direction)
+
+    def __call__(self, t, y):
+        return float(self.g @ y)
+
+
+@dataclass
+class Integration:
+    """Outcome of :func:`integrate` over one time span.
+
+    ``state`` is the state at the end of the span (or where it failed),
+    ``samples`` the states at ``t_eval`` (None without t_eval), ``amplitude``
+    the largest |s_i| at the start and the integrator's steps (only without
+    t_eval), ``last_step`` a step size to start the next span with.
+    """
+
+    success: bool
+    message: str
+    t: float
+    state: np.ndarray
+    samples: np.ndarray | None
+    amplitude: np.ndarray
+    nfev: int
+    segments: int
+    last_step: float | None
+
+
+def _kink_events(G, fun, t, s, fired, skip):
+    """One event per kink, looking for its next zero crossing (away from its current side)."""
+    if not len(G):
+        return [], []
+    g0 = G @ s
+    dg0 = G @ fun(t, s)
+    events, index = [], []
+    for j in range(len(G)):
+        if j in skip:
+            continue
+        # right after a crossing (or exactly at zero) the side is where the argument is heading
+        side = np.sign(dg0[j]) if (j == fired or g0[j] == 0.0) else np.sign(g0[j])
+        if side != 0.0:
+            events.append(_Crossing(G[j], -side))
+            index.append(j)
+    return events, index
+
+
+def integrate(fun, t_span, s0, settings: dict, *, kinks=None, t_eval=None, first_step=None,
+              max_segments: int = 1000) -> Integration:
+    """solve_ivp over ``t_span``, restarted at every zero crossing of ``kinks @ s``.
+
+    The vector field is not smooth where a power-law argument (Delta,
+    Delta') crosses zero; a Runge–Kutta step across that point breaks the
+    error estimate, and the step sequence then varies from period to period
+    (period-end states that scatter at ~1e-7 relative for q = 2 with
+    rtol = 1e-10).  Stopping at the crossings (terminal events located on the
+    dense output) keeps every step inside a smooth piece.
+
+    Parameters
+    ----------
+    fun : callable ``fun(T, s)``
+    t_span : (t0, t1)
+    s0 : (size,) array
+    settings : dict
+        solve_ivp keyword arguments (:func:`ivp_settings`).
+    kinks : (k, size) array, optional
+        Rows g of the non-smooth arguments (``ode.kinks``); none: one plain call.
+    t_eval : array, optional
+        Increasing times in [t0, t1] whose last entry is t1; their states are returned.
+    first_step : float, optional
+    max_segments : int
+        Bound on the restarts (default 1000).
+    """
+    t, t_end = float(t_span[0]), float(t_span[1])
+    s = np.array(s0, dtype=float)
+    G = np.zeros((0, s.size)) if kinks is None else np.asarray(kinks, dtype=float)
+    te = None if t_eval is None else np.asarray(t_eval, dtype=float)
+    tiny = 64.0 * np.finfo(float).eps * max(1.0, abs(t_end))
+    amp, pieces, nfev, fired, skip, last = np.abs(s), [], 0, None, set(), first_step
+    for seg in range(1, max_segments + 1):
+        events, index = _kink_events(G, fun, t, s, fired, skip)
+        nfev += 1 if len(G) else 0
+        opts = dict(settings)
+        if last is not None:
+            opts["first_step"] = min(last, t_end - t)
+        if te is not None:
+            opts["t_eval"] = te[te >= t] if seg == 1 else te[te > t]
+        sol = solve_ivp(fun, (t, t_end), s, events=events or None, **opts)
+        nfev += sol.nfev
+        if te is not None:
+            pieces.append(sol.y)
+        else:
+            amp = np.maximum(amp, np.max(np.abs(sol.y), axis=1))
+            if sol.t.size >= 3:
+                last = float(sol.t[-2] - sol.t[-3])
+        if sol.status == -1:
+            return Integration(False, sol.message, float(sol.t[-1]) if sol.t.size else t, s, None, amp, nfev, seg, last)
+        if sol.status == 1:
+            hit = [(ev[0], j) for j, ev in enumerate(sol.t_events) if ev.size]
+            t_new, i = min(hit)
+            skip = {index[i]} if t_new - t <= tiny else set()
+            s = np.array(sol.y_events[i][0], dtype=float)
+            fired, t = index[i], float(t_new)
+            if t_end - t > tiny:
+                continue
+        else:
+            s = np.array(sol.y[:, -1], dtype=float)
+        samples = None
+        if te is not None:
+            samples = np.hstack(pieces)
+            if samples.shape[1] < te.size:       # a crossing within rounding of t1 ended the span
+                samples = np.hstack([samples, np.repeat(s[:, None], te.size - samples.shape[1], axis=1)])
+        return Integration(True, "reached the end of the span", t_end, s, samples, amp, nfev, seg, last)
+    return Integration(False, f"more than {max_segments} zero crossings of a non-smooth argument in one span "
+                       "(chattering near zero); set split_at_kinks=False", t, s, None, amp, nfev, max_segments, last)
+
+
 @dataclass(frozen=True)
 class SteadyStateOptions(_Options):
     """Settings of :func:`steady_state`.
@@ -105,6 +227,15 @@ class SteadyStateOptions(_Options):
     scale_floor : float
         Components smaller than this fraction of the largest one are measured
         against it instead of their own size (default 1e-3).
+    split_at_kinks : bool
+        Restart the integrator at the zero crossings of the non-smooth
+        arguments (:func:`integrate`; default True).  Without it the
+        period-end states of a q = 2 isolator scatter at about 1e-7 and a
+        tol of 1e-9 is never met.
+    max_subharmonic : int
+        Also compare the period-end state with the one m = 2 .. max_subharmonic
+        periods back; a response repeating every m periods (and not every
+        period) stops with status ``subharmonic`` (default 3; 1 disables).
     """
 
     method: str = "DOP853"
@@ -116,6 +247,8 @@ class SteadyStateOptions(_Options):
     max_periods: int = 5000
     samples: int = 1024
     scale_floor: float = 1e-3
+    split_at_kinks: bool = True
+    max_subharmonic: int = 3
 
     def __post_init__(self):
         check_integrator("steady_state", self.method, self.rtol, self.atol, self.max_step)
@@ -124,12 +257,16 @@ class SteadyStateOptions(_Options):
         _count("steady_state.consecutive", self.consecutive, 1)
         _count("steady_state.max_periods", self.max_periods, 1)
         _count("steady_state.samples", self.samples, 3)
+        _count("steady_state.max_subharmonic", self.max_subharmonic, 1)
+        _check("steady_state.split_at_kinks", self.split_at_kinks, isinstance(self.split_at_kinks, bool),
+               "use true or false")
 
 
 class SteadyStateStatus(enum.Enum):
     """Outcome of :func:`steady_state`."""
 
     CONVERGED = "converged"
+    SUBHARMONIC = "subharmonic"
     MAX_PERIODS = "max-periods"
     INTEGRATION_FAILED = "integration-failed"
 
@@ -144,6 +281,11 @@ class SteadyStateStatus(enum.Enum):
 
 _ADVICE = {
     SteadyStateStatus.CONVERGED: "the period-end state stopped changing",
+    SteadyStateStatus.SUBHARMONIC: (
+        "the response is periodic with a multiple of the forcing period (a subharmonic orbit, which "
+        "the harmonic balance in multiples of Omega cannot represent); the analysed period is one of "
+        "several different ones, start elsewhere (e.g. state_from_hb) to reach the primary response"
+    ),
     SteadyStateStatus.MAX_PERIODS: (
         "increase max_periods, start from a harmonic-balance solution (state_from_hb), or loosen tol; "
         "a contraction near 1 means a lightly damped transient, a change that does not shrink means "
@@ -191,6 +333,9 @@ class SteadyStateResult:
     nfev : int
         Vector-field evaluations.
     options : SteadyStateOptions
+    order : int
+        The response repeats every ``order`` forcing periods: 1 when
+        converged, m for status ``subharmonic``, 0 when unknown.
     """
 
     status: SteadyStateStatus
@@ -209,6 +354,7 @@ class SteadyStateResult:
     observables: dict
     nfev: int
     options: SteadyStateOptions = field(repr=False)
+    order: int = 0
 
     @property
     def success(self) -> bool:
@@ -254,11 +400,6 @@ def state_from_hb(residual, x, Omega: float) -> np.ndarray:
     selects the equations.
     """
     return as_ode(residual.model).state_from_hb(residual, x, Omega)
-
-
-def _last_step(sol):
-    """Step size to start the next period with: the last unclipped step."""
-    return float(sol.t[-2] - sol.t[-3]) if sol.t.size >= 3 else None
 
 
 def _validate(ode, Omega, harmonics, initial_state, options):
@@ -314,22 +455,34 @@ def steady_state(system, Omega: float, *, harmonics: int = 7, initial_state=None
     P = 2.0 * np.pi / Omega
     fun = frequency_field(ode, Omega)
     kw = ivp_settings(ode, options.method, options.rtol, options.atol, options.max_step)
-    changes, nfev, streak, first, k = [], 0, 0, None, 0
-    status = SteadyStateStatus.MAX_PERIODS
+    kinks = ode.kinks if options.split_at_kinks else None
+    M = options.max_subharmonic
+    changes, nfev, first, k = [], 0, None, 0
+    history = [s]                       # period-end states, newest last (up to M + 1)
+    streak = np.zeros(M + 1, dtype=int)  # consecutive periods with |s_k - s_(k-m)| <= tol, m = 1..M
+    status, order = SteadyStateStatus.MAX_PERIODS, 1
     while k < options.max_periods:
-        sol = solve_ivp(fun, (k * P, (k + 1) * P), s, first_step=first, **kw)
-        nfev += sol.nfev
-        if sol.status != 0:
-            return _failed(sol, k, P, s, changes, nfev, Omega, harmonics, options)
+        run = integrate(fun, (k * P, (k + 1) * P), s, kw, kinks=kinks, first_step=first)
+        nfev += run.nfev
+        if not run.success:
+            return _failed(run, k, P, s, changes, nfev, Omega, harmonics, options)
         k += 1
-        s_new = sol.y[:, -1]
-        changes.append(relative_change(s_new, s, np.max(np.abs(sol.y), axis=1), options.scale_floor, options.atol))
-        s, first = s_new, _last_step(sol)
-        streak = streak + 1 if changes[-1] <= options.tol else 0
-        if streak >= options.consecutive:
+        s, first = run.state, run.last_step
+        change = [relative_change(s, history[-m], run.amplitude, options.scale_floor, options.atol)
+                  for m in range(1, min(M, len(history)) + 1)]
+        changes.append(change[0])
+        history = (history + [s])[-(M + 1):]
+        ok = np.zeros(M + 1, dtype=bool)
+        ok[1:len(change) + 1] = np.array(change) <= options.tol
+        streak = np.where(ok, streak + 1, 0)
+        if streak[1] >= options.consecutive:
             status = SteadyStateStatus.CONVERGED
             break
-    return _sampled(ode, fun, kw, s, k, P, Omega, harmonics, np.array(changes), nfev, status, options)
+        if np.any(streak[2:] >= options.consecutive):
+            status, order = SteadyStateStatus.SUBHARMONIC, 2 + int(np.argmax(streak[2:] >= options.consecutive))
+            break
+    return _sampled(ode, fun, kw, kinks, s, k, P, Omega, harmonics, np.array(changes), nfev, status, order,
+                    options)
 
 
 def _contraction(changes) -> float:
@@ -338,38 +491,41 @@ def _contraction(changes) -> float:
     return float(changes[-1] / changes[-2])
 
 
-def _message(status, k, changes, options) -> str:
+def _message(status, k, changes, order, options) -> str:
     c = float(changes[-1]) if changes.size else float("nan")
     rho = _contraction(changes)
     if status is SteadyStateStatus.CONVERGED:
         return (f"steady after {k} periods: relative change {c:.2e} <= tol = {options.tol:.1e} "
                 f"for {options.consecutive} periods")
+    if status is SteadyStateStatus.SUBHARMONIC:
+        return (f"after {k} periods the state repeats every {order} periods (change over {order} periods "
+                f"<= tol = {options.tol:.1e}, over one period {c:.2e}); {status.advice}")
     return (f"not steady after {k} periods: relative change per period {c:.2e} > tol = {options.tol:.1e} "
             f"(contraction {rho:.4f} per period); {status.advice}")
 
 
-def _sampled(ode, fun, kw, s, k, P, Omega, H, changes, nfev, status, options) -> SteadyStateResult:
+def _sampled(ode, fun, kw, kinks, s, k, P, Omega, H, changes, nfev, status, order, options) -> SteadyStateResult:
     """Sample period k+1 at N equidistant times and analyse it."""
     N = options.samples
     grid = (k + np.arange(N + 1) / N) * P          # N samples plus the period end
-    sol = solve_ivp(fun, (k * P, (k + 1) * P), s, t_eval=grid, **kw)
-    nfev += sol.nfev
-    if sol.status != 0:
-        return _failed(sol, k, P, s, changes, nfev, Omega, H, options)
-    T, states = grid[:N], sol.y[:, :N]
+    run = integrate(fun, (grid[0], grid[-1]), s, kw, kinks=kinks, t_eval=grid)
+    nfev += run.nfev
+    if not run.success:
+        return _failed(run, k, P, s, changes, nfev, Omega, H, options)
+    T, states = grid[:N], run.samples[:, :N]
     out = ode.output(states)
     coeffs = fourier_coefficients(out, H)
     return SteadyStateResult(
-        status=status, message=_message(status, k, changes, options), omega=Omega, period=P, periods=k + 1,
-        changes=changes, contraction=_contraction(changes), state=sol.y[:, N], T=T, states=states, output=out,
+        status=status, message=_message(status, k, changes, order, options), omega=Omega, period=P, periods=k + 1,
+        changes=changes, contraction=_contraction(changes), state=run.state, T=T, states=states, output=out,
         harmonics=H, coefficients=coeffs.ravel(), observables=ode.observables(T, states, Omega, coeffs),
-        nfev=nfev, options=options)
+        nfev=nfev, options=options, order=order if status is not SteadyStateStatus.MAX_PERIODS else 0)
 
 
-def _failed(sol, k, P, s, changes, nfev, Omega, H, options) -> SteadyStateResult:
+def _failed(run, k, P, s, changes, nfev, Omega, H, options) -> SteadyStateResult:
     status = SteadyStateStatus.INTEGRATION_FAILED
     changes = np.asarray(changes, dtype=float)
-    msg = (f"solve_ivp failed in period {k + 1} (T = {sol.t[-1]:.6g}): {sol.message}; {status.advice}")
+    msg = f"the integration failed in period {k + 1} (T = {run.t:.6g}): {run.message}; {status.advice}"
     empty = np.zeros((0,))
     return SteadyStateResult(
         status=status, message=msg, omega=Omega, period=P, periods=k, changes=changes,

@@ -1,0 +1,465 @@
+"""Slow linear frequency ramps: the physical jumps of a forced response.
+
+The forcing frequency changes linearly in time,
+
+    Omega(T) = Omega_a + r T,   r = +-rate,   0 <= T <= T_total = |Omega_b - Omega_a| / rate,
+
+and the forcing phase is its integral,
+
+    theta(T) = Omega_a T + r T^2 / 2,
+
+so the load is ``Re(A(Omega(T)) e^{i theta(T)})`` (for the ship A = gQ_n,
+:meth:`hbcont.models.ShipModel.wave_force`).  The ramp starts from the steady
+state at Omega_a (:func:`hbcont.timedomain.steady_state.steady_state`) unless
+an initial state is given.
+
+The response is recorded in *windows*, one per forcing cycle
+``theta in [2 pi j, 2 pi (j+1)]``, sampled at equidistant phases: per window
+the first harmonic of the analysed coordinate (the projection onto 1,
+cos theta, sin theta, i.e. a one-window DFT), its amplitude, the peak, and
+the instantaneous Omega at the window's centre.  The window spans
+``|r| 2 pi / Omega`` in frequency: the resolution of the envelope.
+
+A jump shows as a run of windows where the envelope changes far faster with
+Omega than anywhere else: ``|d ln A / d Omega|`` above
+``max(jump_slope, jump_contrast * median)`` with a net change
+``|ln(A_after / A_before)| >= jump_min_change``.  Off the jumps the envelope
+follows the steady response (its slope does not depend on the rate); during
+a jump it relaxes at the rate of the free transient, so its slope in Omega
+grows like 1 / rate.
+
+Slower ramps converge to the folds of the frequency response (located by
+continuation), from beyond: the solution stays on the vanishing branch a
+little past the fold (slow passage through a saddle-node: the delay shrinks
+like rate^(2/3)), then takes a few decay times to settle on the other
+branch.  A ramp up therefore jumps slightly above the upper fold frequency
+and a ramp down slightly below the lower one; at dOmega/dT = 1e-4 the
+difference is of the order of 0.01 for the lightly damped isolator of the
+paper.
+"""
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..branch import Branch, Table
+from ..errors import InputError
+from ..options import _Options
+from .equations import as_ode, fourier_coefficients
+from .steady_state import (SteadyStateOptions, SteadyStateResult, _check, _count, _positive, check_integrator,
+                           integrate, ivp_settings, steady_state)
+
+
+@dataclass(frozen=True)
+class RampOptions(_Options):
+    """Settings of :func:`ramp`.
+
+    Attributes
+    ----------
+    rate : float
+        |dOmega/dT| (default 1e-4 per unit nondimensional time).
+    method : str
+        solve_ivp method (default ``"DOP853"``).
+    rtol, atol : float
+        Integrator tolerances (defaults 1e-9, 1e-12).
+    max_step : float
+        Largest step (default inf).
+    samples_per_window : int
+        Equidistant phase samples per forcing cycle (default 64).
+    split_at_kinks : bool
+        Restart at zero crossings of non-smooth arguments (default False: the
+        envelope does not need the last digits, and a long ramp would restart
+        twice per cycle).
+    settle_tol : float
+        ``tol`` of the steady state at Omega_a when no initial state is given
+        (default 1e-7).
+    settle_max_periods : int
+        Period budget of that steady state (default 3000).
+    jump_slope : float
+        Smallest |d ln A / d Omega| counted as a jump (default 20).
+    jump_contrast : float
+        ... and at least this many times the median slope of the record (default 10).
+    jump_min_change : float
+        Smallest net |ln(A_after / A_before)| of a jump (default 0.3, a 35 % change).
+    jump_merge : int
+        Steep stretches closer than this many windows are one event (default 10);
+        see :func:`detect_jumps`.
+    jump_baseline : int
+        Window pairs in the running median slope that a jump must exceed
+        ``jump_contrast`` times (default 20).
+    """
+
+    rate: float = 1e-4
+    method: str = "DOP853"
+    rtol: float = 1e-9
+    atol: float = 1e-12
+    max_step: float = float("inf")
+    samples_per_window: int = 64
+    split_at_kinks: bool = False
+    settle_tol: float = 1e-7
+    settle_max_periods: int = 3000
+    jump_slope: float = 20.0
+    jump_contrast: float = 10.0
+    jump_min_change: float = 0.3
+    jump_merge: int = 10
+    jump_baseline: int = 20
+
+    def __post_init__(self):
+        check_integrator("ramp", self.method, self.rtol, self.atol, self.max_step)
+        for name in ("rate", "settle_tol", "jump_slope", "jump_contrast", "jump_min_change"):
+            _positive(f"ramp.{name}", getattr(self, name))
+        _count("ramp.samples_per_window", self.samples_per_window, 3)
+        _count("ramp.settle_max_periods", self.settle_max_periods, 1)
+        _count("ramp.jump_merge", self.jump_merge, 0)
+        _count("ramp.jump_baseline", self.jump_baseline, 1)
+        _check("ramp.split_at_kinks", self.split_at_kinks, isinstance(self.split_at_kinks, bool),
+               "use true or false")
+
+    def settle_options(self) -> SteadyStateOptions:
+        """The steady-state options of the start at Omega_a."""
+        return SteadyStateOptions(method=self.method, rtol=self.rtol, atol=self.atol, max_step=self.max_step,
+                                  tol=self.settle_tol, max_periods=self.settle_max_periods,
+                                  split_at_kinks=self.split_at_kinks)
+
+
+class RampStatus(enum.Enum):
+    """Outcome of :func:`ramp`."""
+
+    COMPLETED = "completed"
+    SETTLE_FAILED = "settle-failed"
+    INTEGRATION_FAILED = "integration-failed"
+
+    @property
+    def success(self) -> bool:
+        return self is RampStatus.COMPLETED
+
+    @property
+    def advice(self) -> str:
+        return _ADVICE[self]
+
+
+_ADVICE = {
+    RampStatus.COMPLETED: "the ramp reached its end frequency",
+    RampStatus.SETTLE_FAILED: (
+        "the start at Omega_a did not reach a steady state; raise settle_max_periods or settle_tol, "
+        "or pass initial_state (e.g. state_from_hb of a harmonic-balance solution)"
+    ),
+    RampStatus.INTEGRATION_FAILED: "tighten rtol/atol, set max_step, or use method='Radau'",
+}
+
+
+@dataclass
+class RampResult:
+    """Envelope of a frequency ramp and the jumps found in it.
+
+    Attributes
+    ----------
+    status : RampStatus
+    message : str
+    direction : {"up", "down"}
+    omega_start, omega_end, rate : float
+        Omega_a, Omega_b and |dOmega/dT|.
+    omega : (w,) array
+        Instantaneous Omega at the centre of each window.
+    T : (w,) array
+        Time of each window centre.
+    resolution : (w,) array
+        Omega change across each window, ``rate * 2 pi / Omega``.
+    coefficients : (w, 3 m) array
+        ``[a0, a1, b1]`` of each analysed coordinate per window (theta-based).
+    amplitude, peak : (w,) arrays
+        First-harmonic amplitude and max |u| of the first analysed coordinate.
+    jumps : Table
+        Columns ``omega`` (steepest point), ``resolution``, ``kind`` ("drop" or
+        "rise"), ``omega_before``, ``omega_after``, ``amplitude_before``,
+        ``amplitude_after``, ``slope`` (max |d ln A / d Omega|), ``index``
+        (window after the steepest point).
+    start : SteadyStateResult or None
+        The settled start (None when an initial state was given).
+    state : (size,) array
+        State at the end of the ramp (or where it failed).
+    nfev : int
+    options : RampOptions
+    """
+
+    status: RampStatus
+    message: str
+    direction: str
+    omega_start: float
+    omega_end: float
+    rate: float
+    omega: np.ndarray
+    T: np.ndarray = field(repr=False)
+    resolution: np.ndarray = field(repr=False)
+    coefficients: np.ndarray = field(repr=False)
+    amplitude: np.ndarray = field(repr=False)
+    peak: np.ndarray = field(repr=False)
+    jumps: Table
+    start: SteadyStateResult | None = field(repr=False)
+    state: np.ndarray = field(repr=False)
+    nfev: int
+    options: RampOptions = field(repr=False)
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
+
+    def to_branch(self, name: str | None = None, attrs: dict | None = None) -> Branch:
+        """The envelope as a :class:`hbcont.branch.Branch` of kind ``"ramp-up"``/``"ramp-down"``.
+
+        ``coefficients`` are the per-window ``[a0, a1, b1]``; arrays
+        ``amplitude`` and ``peak``; the jumps table uses the sweep columns
+        (``omega_before``, ``omega_after``, ``amplitude_before``,
+        ``amplitude_after``, ``index``, ``cause`` = "ramp-drop"/"ramp-rise")
+        plus ``omega`` and ``resolution``.
+        """
+        kind = f"ramp-{self.direction}"
+        j = self.jumps
+        jumps = Table(omega_before=j.omega_before, omega_after=j.omega_after,
+                      amplitude_before=j.amplitude_before, amplitude_after=j.amplitude_after,
+                      index=j.index, cause=np.array([f"ramp-{k}" for k in j.kind], dtype=object),
+                      omega=j.omega, resolution=j.resolution)
+        all_attrs = {"harmonics": 1, "termination": self.status.value, "message": self.message,
+                     "ramp_rate": self.rate, "omega_start": self.omega_start, "omega_end": self.omega_end}
+        all_attrs.update({f"ramp_{k}": v for k, v in self.options.to_dict().items() if k != "rate"})
+        all_attrs.update(attrs or {})
+        return Branch(name=name or kind, kind=kind, omega=self.omega, coefficients=self.coefficients,
+                      arrays={"amplitude": self.amplitude, "peak": self.peak}, jumps=jumps, attrs=all_attrs)
+
+
+# ---------------------------------------------------------------- schedule
+
+@dataclass(frozen=True)
+class RampSchedule:
+    """Omega(T) = Omega_a + r T and theta(T) = Omega_a T + r T^2 / 2 on [0, T_total]."""
+
+    omega_start: float
+    omega_end: float
+    rate: float
+
+    @property
+    def signed_rate(self) -> float:
+        return float(np.sign(self.omega_end - self.omega_start) * self.rate)
+
+    @property
+    def duration(self) -> float:
+        return abs(self.omega_end - self.omega_start) / self.rate
+
+    def omega(self, T):
+        return self.omega_start + self.signed_rate * T
+
+    def phase(self, T):
+        return (self.omega_start + 0.5 * self.signed_rate * T) * T
+
+    def time_at_phase(self, theta):
+        """Inverse of ``phase`` (Omega stays positive, so theta(T) is increasing)."""
+        theta = np.asarray(theta, dtype=float)
+        Wa, r = self.omega_start, self.signed_rate
+        return 2.0 * theta / (Wa + np.sqrt(Wa * Wa + 2.0 * r * theta))
+
+    @property
+    def windows(self) -> int:
+        """Complete forcing cycles in the ramp."""
+        return int(np.floor(self.phase(self.duration) / (2.0 * np.pi)))
+
+
+def ramp_field(ode, schedule: RampSchedule):
+    """``fun(T, s)`` with the load ``Re(A(Omega(T)) e^{i theta(T)})``."""
+    def fun(T, s):
+        return ode.rhs(s, ode.load(ode.forcing(schedule.omega(T)), schedule.phase(T)))
+
+    return fun
+
+
+# ---------------------------------------------------------------- jumps
+
+def detect_jumps(omega, amplitude, *, slope: float = 20.0, contrast: float = 10.0, min_change: float = 0.3,
+                 merge: int = 10, baseline: int = 20, resolution=None) -> Table:
+    """Jumps of an amplitude envelope A(Omega) recorded along a ramp.
+
+    The record is scanned in ramp order with g_i = |d ln A / d Omega| of
+    window pair (i, i+1):
+
+    1. An event starts at the first pair with ``g_i > max(slope, contrast * b_i)``,
+       b_i the median of g over the preceding ``baseline`` pairs (the slope
+       of the branch being followed: "far above its neighbours").
+    2. It goes on while further pairs above that threshold follow within
+       ``merge`` windows: after a jump the free transient beats with the
+       forced response (or the response settles on a subharmonic orbit), and
+       the one-window envelope oscillates.
+    3. The jump itself is the monotone stretch of ln A through the first
+       steep pair: back to where the slope falls to the baseline or changes
+       sign (``omega_before``, where the response leaves its branch),
+       forward to the next extremum; its steepest pair gives ``omega``.
+    4. It counts when the envelope after the event (the window past its last
+       steep pair, ``omega_after``) differs from the departure value by
+       ``|ln(A_after / A_before)| >= min_change`` in the jump's direction;
+       otherwise it was, e.g., a resonance passed too fast to be followed.
+
+    Parameters
+    ----------
+    omega, amplitude : (w,) arrays
+        Window frequencies (in ramp order) and amplitudes (> 0).
+    slope, contrast, min_change : float
+    merge : int
+        Largest gap, in windows, inside one event (default 10).
+    baseline : int
+        Pairs in the running median of the slope (default 20).
+    resolution : (w,) array, optional
+        Omega change across each window (default: the spacing of ``omega``).
+
+    Returns
+    -------
+    Table with ``omega``, ``resolution``, ``kind`` ("drop"/"rise"),
+    ``omega_before``, ``omega_after``, ``amplitude_before``,
+    ``amplitude_after``, ``slope`` (steepest |d ln A / d Omega|) and
+    ``index`` (the window after the steepest pair).
+    """
+    omega = np.asarray(omega, dtype=float)
+    A = np.asarray(amplitude, dtype=float)
+    names = ("omega", "resolution", "kind", "omega_before", "omega_after", "amplitude_before",
+             "amplitude_after", "slope", "index")
+    rows = {k: [] for k in names}
+    if omega.size >= 3:
+        lnA = np.log(np.maximum(A, np.finfo(float).tiny))
+        d = np.diff(lnA)
+        g = np.abs(d / np.diff(omega))
+        res = np.abs(np.diff(omega)) if resolution is None else np.asarray(resolution, dtype=float)
+        for first, last, base in _events(g, slope, contrast, merge, baseline):
+            b, e = _monotone_stretch(d, g, first, base)
+            i = b + int(np.argmax(g[b:e]))
+            after = min(last + 1, A.size - 1)
+            net = lnA[after] - lnA[b]
+            if abs(net) < min_change or np.sign(net) != np.sign(d[i]):
+                continue
+            for k, v in (("omega", 0.5 * (omega[i] + omega[i + 1])), ("resolution", float(res[min(i, res.size - 1)])),
+                         ("kind", "drop" if net < 0 else "rise"), ("omega_before", omega[b]),
+                         ("omega_after", omega[after]), ("amplitude_before", A[b]),
+                         ("amplitude_after", A[after]), ("slope", g[i]), ("index", i + 1)):
+                rows[k].append(v)
+    dtypes = {"kind": object, "index": int}
+    return Table(**{k: np.array(v, dtype=dtypes.get(k, float)) for k, v in rows.items()})
+
+
+def _events(g, slope, contrast, merge, baseline):
+    """(first, last, baseline slope) of each group of steep pairs, scanning in ramp order."""
+    events, i = [], 0
+    while i < g.size:
+        base = float(np.median(g[max(0, i - baseline):i])) if i else 0.0
+        threshold = max(slope, contrast * base)
+        if g[i] <= threshold:
+            i += 1
+            continue
+        last, j = i, i + 1
+        while j < g.size and j - last <= merge:
+            if g[j] > threshold:
+                last = j
+            j += 1
+        events.append((i, last, base))
+        i = j
+    return events
+
+
+def _monotone_stretch(d, g, i, base):
+    """Window range [b, e] of the monotone change of ln A through pair i (d = diff ln A).
+
+    Backwards it stops where the sign changes or the slope drops to the baseline.
+    """
+    sign = np.sign(d[i])
+    b = i
+    while b > 0 and np.sign(d[b - 1]) == sign and g[b - 1] > base:
+        b -= 1
+    e = i
+    while e + 1 < d.size and np.sign(d[e + 1]) == sign:
+        e += 1
+    return b, e + 1
+
+
+# ---------------------------------------------------------------- driver
+
+def ramp(system, omega_start: float, omega_end: float, *, initial_state=None,
+         options: RampOptions = RampOptions()) -> RampResult:
+    """Integrate through a slow linear frequency ramp and record the envelope.
+
+    Parameters
+    ----------
+    system : ShipModel, MDOFModel, ShipODE or MDOFODE
+    omega_start, omega_end : float
+        Omega_a and Omega_b (> 0, different); up when Omega_b > Omega_a.
+    initial_state : (size,) array, optional
+        State at T = 0 (phase 0).  Default: the steady state at Omega_a
+        from rest (``options.settle_*``).
+    options : RampOptions
+
+    Returns
+    -------
+    RampResult
+        Numerical failures are reported in ``status``/``message``, never
+        raised; invalid input raises :class:`hbcont.errors.InputError`.
+    """
+    ode = as_ode(system)
+    schedule = _validate(omega_start, omega_end, options)
+    direction = "up" if omega_end > omega_start else "down"
+    start, s0 = None, None
+    if initial_state is None:
+        start = steady_state(ode, schedule.omega_start, harmonics=1, options=options.settle_options())
+        if not start.success:
+            return _empty(RampStatus.SETTLE_FAILED, f"{start.message}; {RampStatus.SETTLE_FAILED.advice}",
+                          direction, schedule, start, start.state, start.nfev, options)
+        s0 = start.state
+    else:
+        s0 = np.array(initial_state, dtype=float).ravel()
+        _check("initial_state", s0.shape, s0.shape == (ode.size,) and np.all(np.isfinite(s0)),
+               f"use a finite state vector of length {ode.size}")
+    nfev0 = start.nfev if start is not None else 0
+    Nw, W = options.samples_per_window, schedule.windows
+    theta = 2.0 * np.pi * np.arange(W * Nw) / Nw
+    grid = np.append(schedule.time_at_phase(theta), schedule.duration)
+    kw = ivp_settings(ode, options.method, options.rtol, options.atol, options.max_step)
+    run = integrate(ramp_field(ode, schedule), (0.0, schedule.duration), s0, kw,
+                    kinks=ode.kinks if options.split_at_kinks else None, t_eval=grid,
+                    max_segments=max(1000, 8 * W + 8))
+    if not run.success:
+        msg = f"the ramp integration failed at T = {run.t:.6g} (Omega = {schedule.omega(run.t):.6g}): {run.message}"
+        return _empty(RampStatus.INTEGRATION_FAILED, f"{msg}; {RampStatus.INTEGRATION_FAILED.advice}",
+                      direction, schedule, start, run.state, nfev0 + run.nfev, options)
+    out = ode.output(run.samples[:, :W * Nw]).reshape(ode.n_outputs, W, Nw)
+    coeffs = fourier_coefficients(out, 1)                          # (m, W, 3)
+    amp = np.hypot(coeffs[0, :, 1], coeffs[0, :, 2])
+    Tc = schedule.time_at_phase(2.0 * np.pi * (np.arange(W) + 0.5))
+    om = schedule.omega(Tc)
+    resolution = options.rate * 2.0 * np.pi / om
+    jumps = detect_jumps(om, amp, slope=options.jump_slope, contrast=options.jump_contrast,
+                         min_change=options.jump_min_change, merge=options.jump_merge,
+                         baseline=options.jump_baseline, resolution=resolution)
+    msg = (f"ramp {direction} from Omega = {schedule.omega_start:g} to {schedule.omega_end:g} at rate "
+           f"{options.rate:g}: {W} windows, {len(jumps)} jump(s)")
+    return RampResult(status=RampStatus.COMPLETED, message=msg, direction=direction,
+                      omega_start=schedule.omega_start, omega_end=schedule.omega_end, rate=options.rate,
+                      omega=om, T=Tc, resolution=resolution,
+                      coefficients=np.moveaxis(coeffs, 0, 1).reshape(W, -1),
+                      amplitude=amp, peak=np.max(np.abs(out[0]), axis=1), jumps=jumps, start=start,
+                      state=run.state, nfev=nfev0 + run.nfev, options=options)
+
+
+def _validate(omega_start, omega_end, options) -> RampSchedule:
+    for name, w in (("omega_start", omega_start), ("omega_end", omega_end)):
+        _check(name, w, isinstance(w, (int, float, np.floating)) and not isinstance(w, bool)
+               and np.isfinite(w) and w > 0, "use a finite frequency > 0")
+    if omega_start == omega_end:
+        raise InputError("omega_end", omega_end, f"use a frequency different from omega_start = {omega_start}")
+    schedule = RampSchedule(float(omega_start), float(omega_end), float(options.rate))
+    _check("omega_end", omega_end, schedule.windows >= 3,
+           f"the ramp from {omega_start} at rate {options.rate} spans fewer than 3 forcing cycles; "
+           "lower the rate or widen the range")
+    return schedule
+
+
+def _empty(status, message, direction, schedule, start, state, nfev, options) -> RampResult:
+    z = np.zeros(0)
+    return RampResult(status=status, message=message, direction=direction, omega_start=schedule.omega_start,
+                      omega_end=schedule.omega_end, rate=options.rate, omega=z, T=z, resolution=z,
+                      coefficients=np.zeros((0, 3)), amplitude=z, peak=z, jumps=detect_jumps(z, z), start=start,
+                      state=np.asarray(state), nfev=nfev, options=options)
