@@ -236,6 +236,10 @@ class SteadyStateOptions(_Options):
         Also compare the period-end state with the one m = 2 .. max_subharmonic
         periods back; a response repeating every m periods (and not every
         period) stops with status ``subharmonic`` (default 3; 1 disables).
+    subharmonic_gap : float
+        ... provided its one-period change stays above this (default 1e-3; an
+        oscillating transient can return close to an earlier state while it
+        decays, a subharmonic orbit differs from itself by O(1) after one period).
     """
 
     method: str = "DOP853"
@@ -249,6 +253,7 @@ class SteadyStateOptions(_Options):
     scale_floor: float = 1e-3
     split_at_kinks: bool = True
     max_subharmonic: int = 3
+    subharmonic_gap: float = 1e-3
 
     def __post_init__(self):
         check_integrator("steady_state", self.method, self.rtol, self.atol, self.max_step)
@@ -258,6 +263,7 @@ class SteadyStateOptions(_Options):
         _count("steady_state.max_periods", self.max_periods, 1)
         _count("steady_state.samples", self.samples, 3)
         _count("steady_state.max_subharmonic", self.max_subharmonic, 1)
+        _positive("steady_state.subharmonic_gap", self.subharmonic_gap)
         _check("steady_state.split_at_kinks", self.split_at_kinks, isinstance(self.split_at_kinks, bool),
                "use true or false")
 
@@ -474,6 +480,7 @@ def steady_state(system, Omega: float, *, harmonics: int = 7, initial_state=None
         history = (history + [s])[-(M + 1):]
         ok = np.zeros(M + 1, dtype=bool)
         ok[1:len(change) + 1] = np.array(change) <= options.tol
+        ok[2:] &= change[0] > options.subharmonic_gap   # not a transient that happens to return
         streak = np.where(ok, streak + 1, 0)
         if streak[1] >= options.consecutive:
             status = SteadyStateStatus.CONVERGED
