@@ -51,6 +51,8 @@ def build_system(config, *, method: str | None = None, time_samples: int | None 
     model = build_model(cfg)
     H = cfg.analysis["harmonics"]
     method = method or cfg.analysis["method"]
+    if method not in ("hbm", "paper"):
+        raise InputError("method", method, 'use "hbm" or "paper"')
     if cfg.model == "ship":
         if method == "paper":
             if H != 1:
@@ -79,9 +81,10 @@ class _System:
         return self.res.initial_guess(lam)
 
     def candidate_starts(self, lam):
+        """Start values (an iterable; computed lazily where expensive)."""
         if hasattr(self.res, "candidate_starts"):
             return self.res.candidate_starts(lam)
-        return [self.res.initial_guess(lam)]
+        return iter([self.res.initial_guess(lam)])
 
     def coefficients(self, x):
         return self.res.coefficients(x)
@@ -161,9 +164,12 @@ def solve(config, omega: float, *, x0=None, stability: bool = True, name: str = 
 def make_branch(system, lam, xs, *, name: str, kind: str, attrs: dict | None = None, **tables) -> Branch:
     """Assemble a :class:`Branch` from solutions ``xs`` at parameters ``lam``."""
     lam = np.asarray(lam, dtype=float)
-    obs = [system.observables(x, w) for x, w in zip(xs, lam)]
-    keys = obs[0].keys() if obs else ("amplitude", "peak", "E_k", "P_in", "P_a", "P_fluid", "balance")
-    arrays = {k: np.array([o[k] for o in obs], dtype=float) for k in keys}
+    if len(lam) and hasattr(system.res, "observables_batch"):
+        arrays = {k: np.asarray(v, dtype=float) for k, v in system.res.observables_batch(lam, np.asarray(xs)).items()}
+    else:
+        obs = [system.observables(x, w) for x, w in zip(xs, lam)]
+        keys = obs[0].keys() if obs else ("amplitude", "peak", "E_k", "P_in", "P_a", "P_fluid", "balance")
+        arrays = {k: np.array([o[k] for o in obs], dtype=float) for k in keys}
     coeffs = np.array([system.coefficients(x) for x in xs]).reshape(len(lam), -1)
     all_attrs = system.attrs()
     all_attrs.update(attrs or {})
@@ -182,7 +188,7 @@ def _jump_table(result, branch_amp) -> Table:
 
 
 def sweep(config, direction: str = "up", step: float | None = None, *, name: str | None = None,
-          newton_options: NewtonOptions | None = None, stability: bool = True,
+          options: SweepOptions | None = None, newton_options: NewtonOptions | None = None, stability: bool = True,
           stability_options: StabilityOptions | None = None, raise_on_failure: bool = True,
           should_stop=None, **overrides) -> Branch:
     """Naive frequency sweep (the paper's method), up or down.
@@ -205,7 +211,8 @@ def sweep(config, direction: str = "up", step: float | None = None, *, name: str
         raise InputError("direction", direction, 'use "up" or "down"')
     cfg = load_config(config).with_overrides(**overrides)
     a = cfg.analysis
-    opts = SweepOptions(step=float(step if step is not None else a["sweep_step"]))
+    opts = options or SweepOptions()
+    opts = opts.replace(step=float(step if step is not None else (a["sweep_step"] if options is None else opts.step)))
     system = build_system(cfg)
     lo, hi = a["omega_min"], a["omega_max"]
     start, end = (lo, hi) if direction == "up" else (hi, lo)
@@ -239,8 +246,9 @@ def _continuation_branch(system, cfg, result, *, name, direction, opts, stabilit
         sopts = stability_options or StabilityOptions()
         stab = branch_stability(system, lam, xs, fold_idx, sopts, opts)
         lam, xs, stab, fold_idx, bif_rows = _insert_bifurcations(system, lam, xs, stab, fold_idx, sopts)
+    counters = dict(result.counters, points=len(lam))
     attrs = {"termination": result.termination.value, "message": result.message, "config": cfg.text,
-             "direction": direction, "counters": result.counters, "options": opts.to_dict()}
+             "direction": direction, "counters": counters, "options": opts.to_dict()}
     branch = make_branch(system, lam, xs, name=name, kind="continuation", attrs=attrs)
     if fold_idx:
         idx = np.array(fold_idx, dtype=int)
@@ -399,7 +407,9 @@ def concatenate(first: Branch, second: Branch) -> Branch:
 
 
 def compare(config, *, step: float | None = None, name: str = "continuation", raise_on_failure: bool = True,
-            should_stop=None, **overrides) -> dict:
+            should_stop=None, options: ContinuationOptions | None = None, sweep_options: SweepOptions | None = None,
+            newton_options: NewtonOptions | None = None, stability_options: StabilityOptions | None = None,
+            **overrides) -> dict:
     """Continuation plus naive up and down sweeps, each sweep jump matched to a fold.
 
     Returns a dict of three branches (``continuation``, ``sweep-up``,
@@ -409,9 +419,11 @@ def compare(config, *, step: float | None = None, name: str = "continuation", ra
     step) and ``within_step`` (bool).
     """
     cfg = load_config(config).with_overrides(**overrides)
-    branches = {"continuation": trace(cfg, name=name, raise_on_failure=raise_on_failure, should_stop=should_stop)}
+    branches = {"continuation": trace(cfg, name=name, raise_on_failure=raise_on_failure, should_stop=should_stop,
+                                      options=options, stability_options=stability_options)}
     for direction in ("up", "down"):
-        b = sweep(cfg, direction, step, raise_on_failure=raise_on_failure, should_stop=should_stop)
+        b = sweep(cfg, direction, step, raise_on_failure=raise_on_failure, should_stop=should_stop,
+                  options=sweep_options, newton_options=newton_options, stability_options=stability_options)
         b.jumps = match_jumps(b.jumps, branches["continuation"].folds)
         branches[b.name] = b
     return branches

@@ -54,11 +54,12 @@ class Table:
 
 
 def _folds_empty():
-    return Table.empty("omega", "amplitude", "index", "precision", dtypes={"index": int})
+    return Table.empty("omega", "amplitude", "index", "precision", "status", dtypes={"index": int, "status": object})
 
 
 def _bif_empty():
-    return Table.empty("omega", "amplitude", "index", "kind", dtypes={"index": int, "kind": object})
+    return Table.empty("omega", "amplitude", "index", "kind", "status", "precision",
+                       dtypes={"index": int, "kind": object, "status": object})
 
 
 def _jumps_empty():
@@ -150,6 +151,25 @@ class Branch:
         r = self.jump_regions()
         return (r[0][0], r[-1][1]) if r else None
 
+    def segments(self) -> list:
+        """Stable/unstable segments: dicts with start, end (indices), omega_start, omega_end, stable, points.
+
+        A segment ends at the point where the label changes (a fold or
+        bifurcation point belongs to both neighbours).  Empty without stability.
+        """
+        if self.stable is None or not len(self):
+            return []
+        st = np.asarray(self.stable, dtype=bool)
+        cuts = np.nonzero(st[1:] != st[:-1])[0] + 1
+        edges = np.concatenate([[0], cuts, [len(st)]])
+        w = np.asarray(self.omega)
+        out = []
+        for a, b in zip(edges[:-1], edges[1:]):
+            lo = max(a - 1, 0) if a > 0 else 0
+            out.append({"start": int(lo), "end": int(b - 1), "omega_start": float(w[lo]), "omega_end": float(w[b - 1]),
+                        "stable": bool(st[a]), "points": int(b - a)})
+        return out
+
     def summary(self) -> dict:
         """Plain-data description used by ``hbcont info`` and the CLI summary."""
         out = {"name": self.name, "kind": self.kind, "points": len(self),
@@ -165,4 +185,5 @@ class Branch:
         out["jumps"] = list(self.jumps.rows())
         out["bifurcations"] = list(self.bifurcations.rows())
         out["jump_regions"] = [list(r) for r in self.jump_regions()]
+        out["segments"] = self.segments()
         return out

@@ -68,6 +68,8 @@ def _harmonics(text):
 
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="hbcont", description="Harmonic balance + continuation + stability + power flow.")
+    from . import __version__
+    p.add_argument("--version", action="version", version=f"hbcont {__version__}")
     sub = p.add_subparsers(dest="command", parser_class=_Parser)
 
     def common(sp, out_required=True):
@@ -127,6 +129,9 @@ def _check_output(path, suffixes=(".h5", ".hdf5")):
         raise _UsageError(f"-o {path}: is a directory; give a file name such as {p / 'out.h5'}")
     if p.suffix.lower() not in suffixes:
         raise _UsageError(f"-o {path}: use a file name ending in {' or '.join(suffixes)}")
+    if p.exists() and suffixes[0] == ".h5":  # results are appended: the file must be an hbcont file
+        from .io.hdf5 import _check_file
+        _check_file(p)
 
 
 def _save_partial(branch, output, config_text=None):
@@ -145,7 +150,7 @@ def _run_branch(compute, output, stop: _StopFlag, label: str):
             raise _Failure(f"{label} failed: {exc}; partial result ({len(exc.partial)} points) saved to {output}")
         raise _Failure(f"{label} failed: {exc}; nothing was saved")
     _save_partial(branch, output)
-    if stop():
+    if branch.termination == "user-stop":
         raise _Interrupted(f"{label} interrupted by signal {stop.signal}; partial result ({len(branch)} points) "
                            f"saved to {output}; resume with --resume (where supported) or rerun")
     return branch
@@ -163,7 +168,13 @@ def cmd_trace(args, stop):
     from . import api
     if args.resume:
         from .io.hdf5 import load
+        ignored = [flag for flag, v in (("CONFIG", args.config), ("--harmonics", args.harmonics),
+                                        ("--omega-min", args.omega_min), ("--omega-max", args.omega_max),
+                                        ("--no-stability", args.no_stability or None)) if v is not None]
+        if ignored:
+            raise _UsageError(f"--resume continues the stored branch with its own settings; drop {', '.join(ignored)}")
         output = args.output or args.resume
+        _check_output(output)
         stored = load(args.resume, args.name)
         b = _run_branch(lambda st: api.resume(stored, should_stop=st), output, stop, "resume")
         print(_one_line(b, output))
@@ -232,7 +243,8 @@ def cmd_run(args, stop):
     t0 = time.perf_counter()
     b = _run_branch(lambda st: api.trace(cfg, should_stop=st), h5, stop, "trace")
     elapsed = time.perf_counter() - t0
-    fig, _ = plot_overview([b], title=f"{stem}: p = {b.attrs['p']:g}, q = {b.attrs['q']:g}, H = {b.attrs['harmonics']}")
+    law = f"p = {b.attrs['p']:g}, q = {b.attrs['q']:g}, " if "p" in b.attrs else ""
+    fig, _ = plot_overview([b], title=f"{stem}: {law}H = {b.attrs['harmonics']}")
     png = out / f"{stem}.png"
     _atomic_savefig(fig, png)
     print(f"hbcont run {args.config}: {len(b)} points in {elapsed:.2f} s ({b.termination})")
@@ -292,9 +304,10 @@ def _one_line(b, output):
 
 
 def _text_summary(s: dict, indent=""):
+    law = f"p = {s['p']}, q = {s['q']}, " if s.get("p") is not None else ""
     lines = [f"{indent}branch '{s['name']}' ({s['kind']}): {s['points']} points, Omega "
              f"{s['omega_range'][0]:.4g}..{s['omega_range'][1]:.4g}, H = {s.get('harmonics')}, "
-             f"p = {s.get('p')}, q = {s.get('q')}, {s.get('termination')}" if s["points"] else
+             f"{law}{s.get('termination')}" if s["points"] else
              f"{indent}branch '{s['name']}' ({s['kind']}): empty"]
     if s.get("max_amplitude"):
         m = s["max_amplitude"]
@@ -309,7 +322,11 @@ def _text_summary(s: dict, indent=""):
         lines.append(f"{indent}  jump between Omega = {j['omega_before']:.6g} and {j['omega_after']:.6g}: "
                      f"amplitude {j['amplitude_before']:.4g} -> {j['amplitude_after']:.4g} ({j['cause']})")
     for bf in s.get("bifurcations", []):
-        lines.append(f"{indent}  {bf['kind']} at Omega = {bf['omega']:.10g}")
+        if bf["kind"] != "fold":  # folds are listed above
+            lines.append(f"{indent}  {bf['kind']} at Omega = {bf['omega']:.10g}, amplitude {bf['amplitude']:.6g}")
+    for seg in s.get("segments", []):
+        lines.append(f"{indent}  {'stable  ' if seg['stable'] else 'unstable'} Omega {seg['omega_start']:.8g} -> "
+                     f"{seg['omega_end']:.8g} ({seg['points']} points)")
     return "\n".join(lines)
 
 
@@ -338,6 +355,9 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("hbcont: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+    except BrokenPipeError:  # e.g. `hbcont info FILE | head`
+        sys.stderr.close()
+        return EXIT_OK
 
 
 if __name__ == "__main__":

@@ -193,6 +193,8 @@ def parse_config(data: dict, *, text: str = "", source: str = "<dict>") -> Confi
     if a["omega_min"] >= a["omega_max"]:
         raise InputError("analysis.omega_min", a["omega_min"],
                          f"must be below analysis.omega_max = {a['omega_max']}")
+    if model != "ship" and a["method"] == "paper":
+        raise InputError("analysis.method", "paper", "the paper's closed form exists for the ship model only")
     if model == "ship":
         w = sections["wave"]
         has = [k for k in ("wavelength", "wavelength_over_length") if k in w]

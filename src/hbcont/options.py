@@ -178,8 +178,8 @@ class ContinuationOptions(_Options):
         for name in ("ds0", "ds_min", "ds_max", "max_contraction", "max_angle", "xtol", "ftol", "fold_tol",
                      "x_floor", "lam_scale"):
             _positive(f"continuation.{name}", getattr(self, name))
-        _check("continuation.ds_min", self.ds_min, self.ds_min <= self.ds0 <= self.ds_max,
-               f"need ds_min <= ds0 <= ds_max (ds0 = {self.ds0}, ds_max = {self.ds_max})")
+        _check("continuation.ds0", self.ds0, self.ds_min <= self.ds0 <= self.ds_max,
+               f"need ds_min <= ds0 <= ds_max (ds_min = {self.ds_min}, ds_max = {self.ds_max})")
         _count("continuation.max_steps", self.max_steps, 1)
         _count("continuation.max_iter", self.max_iter, 2)
         _count("continuation.target_iter", self.target_iter, 1)
@@ -225,7 +225,7 @@ class StabilityOptions(_Options):
 
     def __post_init__(self):
         if self.harmonics is not None:
-            _count("stability.harmonics", self.harmonics, 0)
+            _count("stability.harmonics", self.harmonics, 1)
         _check("stability.sorting", self.sorting, self.sorting in ("imaginary", "symmetry"),
                'use "imaginary" or "symmetry"')
         _positive("stability.tol", self.tol)

@@ -92,14 +92,23 @@ class PALCStepper:
             return 1.0
         return max(float(np.linalg.norm(x)), self.opts.x_floor)
 
+    @property
+    def sigma(self) -> float:
+        return self._sigma_value
+
+    @sigma.setter
+    def sigma(self, value):
+        self._sigma_value = value
+        n = self.x.size
+        self._w = np.full(n + 1, 1.0 / value ** 2)
+        self._w[-1] = 1.0 / self.opts.lam_scale ** 2
+
     def _weights(self, n) -> np.ndarray:
-        w = np.full(n + 1, 1.0 / self.sigma ** 2)
-        w[-1] = 1.0 / self.opts.lam_scale ** 2
-        return w
+        return self._w
 
     def norm(self, v) -> float:
         """Scaled norm of a vector (dx, dlam)."""
-        return float(np.sqrt(np.sum(self._weights(v.size - 1) * v * v)))
+        return float(np.sqrt(np.dot(self._w * v, v)))
 
     def _tangent(self, Jx, Jl, c):
         n = Jx.shape[0]
@@ -129,7 +138,9 @@ class PALCStepper:
             if self.ds < o.ds_min:
                 raise StepFailure(f"step size {self.ds:.3g} fell below ds_min = {o.ds_min:g} at lam = "
                                   f"{self.lam:.10g} ({info})")
-        y_old = np.append(self.x, self.lam)
+        y_old = np.empty(self.x.size + 1)
+        y_old[:-1] = self.x
+        y_old[-1] = self.lam
         x, lam, t, nit = info
         self._prev = (y_old, self.t)
         self.x, self.lam = x, lam
@@ -141,60 +152,67 @@ class PALCStepper:
         return y_old
 
     def _attempt(self, ds):
+        """One predictor–corrector attempt with step ``ds``.
+
+        The corrector is converged when the last scaled update is below xtol,
+        or when the quadratic-convergence estimate of the next update,
+        |dy_k|^2 / |dy_{k-1}|, is below xtol / 10 (the Jacobian there is
+        needed for the tangent anyway, so this saves one evaluation per step).
+        """
         o = self.opts
         n = self.x.size
-        y0 = np.append(self.x, self.lam)
+        w = self._w
+        y0 = np.empty(n + 1)
+        y0[:n] = self.x
+        y0[n] = self.lam
         if o.predictor == "secant" and self._prev is not None:
             sec = y0 - self._prev[0]
             direction = sec / self.norm(sec)
         else:
             direction = self.t
         y_pred = y0 + ds * direction
-        w = self._weights(n)
         y = y_pred.copy()
-        t_cur = direction.copy()
-        last = None
+        t_cur = direction
+        wdir = w * direction
+        last = prev = None
         A = np.empty((n + 1, n + 1))
+        rhs = np.zeros(n + 1)
         for it in range(o.max_iter + 1):
             r, Jx, Jl = self._lin(y[:n], y[n])
-            if not np.all(np.isfinite(r)):
+            rmax = float(np.max(np.abs(r)))
+            if not np.isfinite(rmax):
                 return False, "non-finite residual"
             A[:n, :n] = Jx
             A[:n, n] = Jl
-            if last is not None and (last <= o.xtol or np.max(np.abs(r)) <= o.ftol):
-                A[n] = w * self.t
+            if last is not None and (last <= o.xtol or rmax <= o.ftol
+                                     or (prev is not None and last * last <= 0.1 * o.xtol * prev)):
                 t_new = self._tangent(Jx, Jl, self.t)
                 cosang = float(np.dot(w * t_new, self.t)) / self.norm(self.t)
                 if cosang < np.cos(np.radians(o.max_angle)):
                     return False, f"tangent turned by {np.degrees(np.arccos(min(1.0, cosang))):.1f} deg"
                 return True, (y[:n], float(y[n]), t_new, it)
-            if o.corrector == "moore-penrose":
-                A[n] = w * t_cur
-                rhs = np.zeros(n + 1)
-                rhs[:n] = -r
-                try:
+            rhs[:n] = -r
+            try:
+                if o.corrector == "moore-penrose":
+                    A[n] = w * t_cur
+                    rhs[n] = 0.0
+                    sol = np.linalg.solve(A, np.column_stack([rhs, np.eye(n + 1)[n]]))
+                    dy = sol[:, 0]
+                    t_cur = sol[:, 1] / self.norm(sol[:, 1])
+                else:
+                    A[n] = wdir
+                    rhs[n] = -np.dot(wdir, y - y_pred)
                     dy = np.linalg.solve(A, rhs)
-                    tv = np.linalg.solve(A, np.eye(n + 1)[n])
-                except np.linalg.LinAlgError:
-                    return False, "singular corrector matrix"
-                t_cur = tv / self.norm(tv)
-            else:
-                A[n] = w * direction
-                rhs = np.empty(n + 1)
-                rhs[:n] = -r
-                rhs[n] = -np.dot(w * direction, y - y_pred)
-                try:
-                    dy = np.linalg.solve(A, rhs)
-                except np.linalg.LinAlgError:
-                    return False, "singular corrector matrix"
+            except np.linalg.LinAlgError:
+                return False, "singular corrector matrix"
             self.counters["solves"] += 1
             size = self.norm(dy)
             if not np.isfinite(size):
                 return False, "non-finite corrector update"
             if last is not None and it >= 2 and size > o.max_contraction * last:
                 return False, f"corrector contraction {size / last:.2f} > {o.max_contraction}"
-            y = y + dy
-            last = size
+            y += dy
+            prev, last = last, size
         return False, f"corrector did not converge in {o.max_iter} iterations"
 
 

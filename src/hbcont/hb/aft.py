@@ -36,11 +36,21 @@ def _projection_scale(H: int) -> np.ndarray:
 
 
 class UniformAFT:
-    """AFT on the basis' N-point grid (exact for polynomial laws of low degree)."""
+    """AFT on an N-point grid.
 
-    def __init__(self, basis: HarmonicBasis, law):
+    For a polynomial law of degree d (``law.degree``) the grid has the smallest
+    N that makes the force, the Jacobian and the derivative harmonics up to 2H
+    exact: N = (d + 1) H + 1 (the integrands are trigonometric polynomials of
+    degree (d + 1) H).  Other laws use the basis' grid (``minimal=False``).
+    """
+
+    def __init__(self, basis: HarmonicBasis, law, minimal: bool = True):
+        degree = getattr(law, "degree", 0)
+        if minimal and degree:
+            basis = HarmonicBasis(basis.H, max((degree + 1) * basis.H + 1, 2 * basis.H + 1))
         self.basis = basis
         self.law = law
+        self._exact_to = (basis.N - 1 - (degree - 1) * basis.H) if degree else None
 
     def evaluate(self, x, jacobian: bool = True):
         b = self.basis
@@ -54,8 +64,9 @@ class UniformAFT:
     def derivative_harmonics(self, x, m_max: int) -> np.ndarray:
         """Complex Fourier coefficients h_m = (1/2pi) int f'(u) e^{-i m theta}, m = 0..m_max."""
         b = self.basis
-        if b.N <= 2 * m_max:
-            raise ValueError(f"time_samples: N = {b.N} is too small for harmonics up to {m_max}; use N > {2 * m_max}")
+        top = self._exact_to if self._exact_to is not None else b.N // 2
+        if m_max > top:
+            raise ValueError(f"time_samples: N = {b.N} resolves derivative harmonics up to {top}, not {m_max}")
         return np.fft.rfft(self.law.derivative(b.E @ x))[:m_max + 1] / b.N
 
 
@@ -187,8 +198,11 @@ def make_quadrature(basis: HarmonicBasis, law, method: str = "auto", nodes: int 
     """
     if method == "auto" and getattr(law, "exponent", None) == 1.0:
         return LinearLaw(basis, law.coefficient)
-    if method == "uniform" or (method == "auto" and law.smooth):
+    if method == "uniform":
+        return UniformAFT(basis, law, minimal=False)
+    if method == "auto" and law.smooth:
         return UniformAFT(basis, law)
     if method in ("auto", "zero-crossing"):
         return ZeroCrossingQuadrature(basis, law, nodes)
-    raise ValueError(f"quadrature: {method!r} is not allowed; use 'auto', 'uniform' or 'zero-crossing'")
+    from ..errors import InputError
+    raise InputError("quadrature", method, "use 'auto', 'uniform' or 'zero-crossing'")

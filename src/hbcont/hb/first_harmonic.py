@@ -183,7 +183,8 @@ class PaperFirstHarmonic:
 
     def candidate_starts(self, Omega):
         """Start values for a fresh solve: the linear response and every exact solution."""
-        return [self.initial_guess(Omega)] + self.all_solutions(Omega)
+        yield self.initial_guess(Omega)
+        yield from self.all_solutions(Omega)
 
     # ------------------------------------------------------------ results
     def to_harmonics(self, X, Omega):

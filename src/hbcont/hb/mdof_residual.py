@@ -10,16 +10,45 @@ projecting on the element directions,
 
 Unknowns are the 2H+1 real coefficients of each element coordinate (stored
 coordinate after coordinate), so the Newton system has m (2H+1) rows however
-many linear DOFs the model has.
+many linear DOFs the model has.  The linear part is kept as complex m x m
+matrices per harmonic and applied to real coefficient rows without forming
+the real (m (2H+1))^2 operator.
 """
 from __future__ import annotations
 
 import numpy as np
 
 from ..models.mdof import MDOFModel
-from ..postprocess.power import time_average
+from ..postprocess.power import peak_values, time_average, time_average_batch
 from .aft import make_quadrature
 from .basis import HarmonicBasis
+
+
+def apply_harmonic(G: np.ndarray, V: np.ndarray, m: int, nb: int) -> np.ndarray:
+    """Multiply harmonic k of real coefficient rows V by the complex m x m matrices G[k].
+
+    V has m * nb rows (coordinate-major, nb = 2H+1) and any number of columns.
+    With U_k = a_k - i b_k, the product W_k = G_k U_k gives
+    (a, b) -> (Re G a + Im G b, -Im G a + Re G b) row-blockwise.
+    """
+    if m == 1:
+        g = G[:, 0, 0]
+        out = np.empty_like(V)
+        gr, gi = g[1:].real, g[1:].imag
+        if V.ndim == 2:
+            gr = gr[:, None]
+            gi = gi[:, None]
+        a, b = V[1::2], V[2::2]
+        out[0] = g[0].real * V[0]
+        out[1::2] = gr * a + gi * b
+        out[2::2] = -gi * a + gr * b
+        return out
+    Vb = V.reshape((m, nb) + V.shape[1:])
+    out = np.zeros_like(Vb)
+    for i in range(m):
+        for j in range(m):
+            out[i] += apply_harmonic(G[:, i:i + 1, j:j + 1], Vb[j], 1, nb)
+    return out.reshape(V.shape)
 
 
 class MDOFHarmonicBalance:
@@ -32,12 +61,18 @@ class MDOFHarmonicBalance:
         self.basis = b = HarmonicBasis(self.harmonics, time_samples or 0)
         self.Cd, groups = model.coordinates()
         self.m = self.Cd.shape[0]
+        self.nb = b.size
         self.n_unknowns = self.m * b.size
         self._elements = [
             ([make_quadrature(b, e.law, quadrature, nodes) for e in g if e.on == "displacement"],
              [make_quadrature(b, e.law, quadrature, nodes) for e in g if e.on == "velocity"])
             for g in groups]
+        self._single = self.m == 1 and sum(len(d) + len(v) for d, v in self._elements) == 1
+        self._kh = np.arange(b.H + 1, dtype=float)
+        self._I = np.eye(self.n_unknowns)
+        self._scalar = model.ndof == 1
         self._cache_omega = None
+        self._var = self._variational_constants()
         self.nfev = 0
 
     # ------------------------------------------------------------ linear part
@@ -46,52 +81,66 @@ class MDOFHarmonicBalance:
         md = self.model
         w = np.atleast_1d(np.asarray(w, dtype=float))
         Z = md.K[None] - (w * w)[:, None, None] * md.M[None] + 1j * w[:, None, None] * md.C[None]
+        if self._scalar:
+            return 1.0 / Z
         return np.linalg.inv(Z)
 
     def _linear(self, Omega):
+        """Per-Omega pieces: G_k, dG_k/dOmega (complex (H+1, m, m)), forcing response e, de/dOmega."""
         if self._cache_omega == Omega:
             return self._cache
-        md, b, m, Cd = self.model, self.basis, self.m, self.Cd
-        kh = np.arange(b.H + 1)
+        md, Cd = self.model, self.Cd
+        kh = self._kh
         w = kh * Omega
-        Hk = self.receptance(w)                                     # (H+1, n, n)
-        dZ = -2.0 * (kh * kh * Omega)[:, None, None] * md.M[None] + 1j * kh[:, None, None] * md.C[None]
-        dH = -Hk @ dZ @ Hk
-        G = Cd @ Hk @ Cd.T                                          # (H+1, m, m)
-        dG = Cd @ dH @ Cd.T
-        Greal = self._real_operator(G)
-        dGreal = self._real_operator(dG)
+        if self._scalar:  # one DOF: scalar receptance, no matrix algebra
+            m0, c0, k0 = md.M[0, 0], md.C[0, 0], md.K[0, 0]
+            h = 1.0 / (k0 - m0 * w * w + 1j * c0 * w)
+            dh = -h * h * (-2.0 * m0 * kh * w + 1j * c0 * kh)
+            Hk = h[:, None, None]
+            c2 = Cd[:, 0][:, None] * Cd[:, 0][None, :]
+            G = h[:, None, None] * c2
+            dG = dh[:, None, None] * c2
+            dH = dh[:, None, None]
+        else:
+            Hk = self.receptance(w)                                                # (H+1, n, n)
+            dZ = -2.0 * (kh * kh * Omega)[:, None, None] * md.M[None] + 1j * kh[:, None, None] * md.C[None]
+            dH = -Hk @ dZ @ Hk
+            G = Cd @ Hk @ Cd.T
+            dG = Cd @ dH @ Cd.T
         e = np.zeros(self.n_unknowns)
         de = np.zeros(self.n_unknowns)
-        if b.H >= 1:
-            uf = Cd @ Hk[1] @ md.force
-            duf = Cd @ dH[1] @ md.force
-            for j in range(m):
-                e[j * b.size + 1], e[j * b.size + 2] = uf[j].real, -uf[j].imag
-                de[j * b.size + 1], de[j * b.size + 2] = duf[j].real, -duf[j].imag
-        self._cache = (Greal, dGreal, e, de, Hk)
+        if self.harmonics >= 1:
+            uf = Cd @ (Hk[1] @ md.force)
+            duf = Cd @ (dH[1] @ md.force)
+            idx = np.arange(self.m) * self.nb
+            e[idx + 1], e[idx + 2] = uf.real, -uf.imag
+            de[idx + 1], de[idx + 2] = duf.real, -duf.imag
+        self._cache = (G, dG, e, de, Hk)
         self._cache_omega = Omega
         return self._cache
-
-    def _real_operator(self, G):
-        nb = self.basis.size
-        out = np.zeros((self.m * nb, self.m * nb))
-        for i in range(self.m):
-            for j in range(self.m):
-                out[i * nb:(i + 1) * nb, j * nb:(j + 1) * nb] = HarmonicBasis.complex_operator(G[:, i, j])
-        return out
 
     # ------------------------------------------------------------ nonlinear part
     def force(self, x, Omega, jacobian: bool = True):
         """Element-force coefficients F (m (2H+1)), block-diagonal dF/dx, dF/dOmega."""
         b = self.basis
-        nb = b.size
-        x = np.asarray(x, dtype=float).reshape(self.m, nb)
+        nb = self.nb
+        x = np.asarray(x, dtype=float)
+        if self._single:
+            disp, vel = self._elements[0]
+            if disp:
+                F, J = disp[0].evaluate(x, jacobian)
+                return F, J, (np.zeros(nb) if jacobian else None)
+            Dx = b.D @ x
+            F, Jq = vel[0].evaluate(Omega * Dx, jacobian)
+            if not jacobian:
+                return F, None, None
+            return F, Omega * (Jq @ b.D), Jq @ Dx
+        xs = x.reshape(self.m, nb)
         F = np.zeros((self.m, nb))
         J = np.zeros((self.n_unknowns, self.n_unknowns)) if jacobian else None
         dF = np.zeros((self.m, nb)) if jacobian else None
         for j, (disp, vel) in enumerate(self._elements):
-            xj = x[j]
+            xj = xs[j]
             Dx = b.D @ xj
             sl = slice(j * nb, (j + 1) * nb)
             for q in disp:
@@ -110,58 +159,111 @@ class MDOFHarmonicBalance:
     # ------------------------------------------------------------ protocol
     def residual(self, x, Omega):
         self.nfev += 1
-        Greal, _, e, _, _ = self._linear(Omega)
+        G, _, e, _, _ = self._linear(Omega)
         F, _, _ = self.force(x, Omega, jacobian=False)
-        return np.asarray(x, dtype=float) - e + Greal @ F
+        return np.asarray(x, dtype=float) - e + apply_harmonic(G, F, self.m, self.nb)
 
     def linearize(self, x, Omega, need_lambda: bool = True):
         self.nfev += 1
         x = np.asarray(x, dtype=float)
-        Greal, dGreal, e, de, _ = self._linear(Omega)
+        G, dG, e, de, _ = self._linear(Omega)
         F, JF, dF = self.force(x, Omega)
-        r = x - e + Greal @ F
-        J = Greal @ JF
-        J[np.diag_indices_from(J)] += 1.0
-        dr = (dGreal @ F + Greal @ dF - de) if need_lambda else None
+        m, nb = self.m, self.nb
+        r = x - e + apply_harmonic(G, F, m, nb)
+        J = apply_harmonic(G, JF, m, nb)
+        J += self._I
+        dr = (apply_harmonic(dG, F, m, nb) + apply_harmonic(G, dF, m, nb) - de) if need_lambda else None
         return r, J, dr
 
     def initial_guess(self, Omega):
         """The response of the linear part alone (nonlinear elements removed)."""
         return self._linear(Omega)[2].copy()
 
-    # ------------------------------------------------------------ stability
-    def variational_system(self, x, Omega, m_max: int | None = None):
-        """Linearised equations of motion about the orbit x; state ``[y, y']``."""
-        from ..stability.periodic import PeriodicLinearSystem
+    def candidate_starts(self, Omega, per_decade: int = 40, decades: float = 9.0):
+        """Start values: the linear response, then (one element coordinate only) every
+        first-harmonic solution found by an amplitude scan.
 
-        md, b = self.model, self.basis
+        For a trial amplitude A the first harmonic of the element force is
+        N(A) A (a describing function, computed by the quadrature), so the
+        condensed first-harmonic equation is linear in U: U = u_f / (1 + G_1 N(A));
+        the solutions are the roots of |U(A)| - A on a log grid of A.  A generator:
+        the scan runs only if the linear start is not enough.
+        """
+        yield self.initial_guess(Omega)
+        if self.m != 1 or self.harmonics < 1:
+            return
+        G, _, e, _, _ = self._linear(Omega)
+        uf = complex(e[1], -e[2])
+        if uf == 0:
+            return
+        amps = abs(uf) * np.logspace(-decades / 3, 2 * decades / 3, int(per_decade * decades) + 1)
+        g1 = G[1, 0, 0]
+
+        def response(A):
+            x = np.zeros(self.nb)
+            x[1] = A
+            F, _, _ = self.force(x, Omega, jacobian=False)
+            N = complex(F[1], -F[2]) / A
+            return uf / (1.0 + g1 * N)
+
+        vals = np.array([abs(response(A)) - A for A in amps])
+        for i in np.nonzero(np.sign(vals[:-1]) * np.sign(vals[1:]) < 0)[0]:
+            a, b = amps[i], amps[i + 1]
+            for _ in range(40):  # bisection on the log of A
+                mid = np.sqrt(a * b)
+                if np.sign(abs(response(mid)) - mid) == np.sign(vals[i]):
+                    a = mid
+                else:
+                    b = mid
+            U = response(np.sqrt(a * b))
+            x = np.zeros(self.n_unknowns)
+            x[1], x[2] = U.real, -U.imag
+            yield x
+
+    # ------------------------------------------------------------ stability
+    def _variational_constants(self):
+        md = self.model
         n = md.ndof
-        m_max = 2 * self.harmonics if m_max is None else m_max
         Minv = np.linalg.inv(md.M)
         A0 = np.zeros((2 * n, 2 * n))
         A0[:n, n:] = np.eye(n)
         A0[n:, :n] = -Minv @ md.K
         A0[n:, n:] = -Minv @ md.C
-        xs = np.asarray(x, dtype=float).reshape(self.m, b.size)
-        Bs, Rs, hs = [], [], []
+        Bs, Rs, which = [], [], []
         for j, (disp, vel) in enumerate(self._elements):
             Bcol = np.concatenate([np.zeros(n), -Minv @ self.Cd[j]])
-            for q in disp:
+            for i in range(len(disp)):
                 Bs.append(Bcol)
                 Rs.append(np.concatenate([self.Cd[j], np.zeros(n)]))
-                hs.append(q.derivative_harmonics(xs[j], m_max))
-            for q in vel:
+                which.append((j, "d", i))
+            for i in range(len(vel)):
                 Bs.append(Bcol)
                 Rs.append(np.concatenate([np.zeros(n), self.Cd[j]]))
-                hs.append(q.derivative_harmonics(Omega * (b.D @ xs[j]), m_max))
-        return PeriodicLinearSystem(A0, np.array(Bs).reshape(-1, 2 * n), np.array(Rs).reshape(-1, 2 * n),
-                                    np.array(hs).reshape(-1, m_max + 1), float(Omega))
+                which.append((j, "v", i))
+        return A0, np.array(Bs).reshape(-1, 2 * n), np.array(Rs).reshape(-1, 2 * n), which
+
+    def variational_system(self, x, Omega, m_max: int | None = None):
+        """Linearised equations of motion about the orbit x; state ``[y, y']``."""
+        from ..stability.periodic import PeriodicLinearSystem
+
+        b = self.basis
+        m_max = 2 * self.harmonics if m_max is None else m_max
+        A0, B, R, which = self._var
+        xs = np.asarray(x, dtype=float).reshape(self.m, self.nb)
+        hs = []
+        for j, kind, i in which:
+            disp, vel = self._elements[j]
+            if kind == "d":
+                hs.append(disp[i].derivative_harmonics(xs[j], m_max))
+            else:
+                hs.append(vel[i].derivative_harmonics(Omega * (b.D @ xs[j]), m_max))
+        return PeriodicLinearSystem(A0, B, R, np.array(hs).reshape(-1, m_max + 1), float(Omega))
 
     # ------------------------------------------------------------ results
     def to_harmonics(self, x, Omega):
         """Complex harmonics of the element coordinates and forces, each (m, H+1)."""
         F, _, _ = self.force(x, Omega, jacobian=False)
-        nb = self.basis.size
+        nb = self.nb
         U = HarmonicBasis.to_complex(np.asarray(x).reshape(self.m, nb).T).T
         Fc = HarmonicBasis.to_complex(F.reshape(self.m, nb).T).T
         return U, Fc
@@ -171,7 +273,7 @@ class MDOFHarmonicBalance:
         _, _, _, _, Hk = self._linear(Omega)
         _, Fc = self.to_harmonics(x, Omega)
         load = -(self.Cd.T @ Fc).T                                   # (H+1, n)
-        if self.basis.H >= 1:
+        if self.harmonics >= 1:
             load[1] += self.model.force
         return np.einsum("kij,kj->ki", Hk, load)
 
@@ -180,6 +282,31 @@ class MDOFHarmonicBalance:
 
     def from_coefficients(self, c):
         return np.asarray(c, dtype=float)
+
+    def observables_batch(self, lams, X) -> dict:
+        """Amplitude (|U_1| of the first coordinate), harmonics and power flow for many points."""
+        lams = np.asarray(lams, dtype=float)
+        X = np.asarray(X, dtype=float).reshape(lams.size, self.n_unknowns)
+        nb, m, md = self.nb, self.m, self.model
+        F = np.array([self.force(x, w, jacobian=False)[0] for x, w in zip(X, lams)]).reshape(lams.size, m, nb)
+        Xc = X.reshape(lams.size, m, nb)
+        U = np.concatenate([Xc[..., :1].astype(complex), Xc[..., 1::2] - 1j * Xc[..., 2::2]], axis=-1)
+        Fc = np.concatenate([F[..., :1].astype(complex), F[..., 1::2] - 1j * F[..., 2::2]], axis=-1)
+        k = np.arange(self.harmonics + 1)
+        w = lams[:, None] * k                                                  # (npts, H+1)
+        Hk = self.receptance(w.ravel()).reshape(lams.size, k.size, md.ndof, md.ndof)
+        load = -np.einsum("jn,pjk->pkn", self.Cd, Fc)                          # (npts, H+1, n)
+        if self.harmonics >= 1:
+            load[:, 1, :] += md.force
+        y = np.einsum("pkij,pkj->pki", Hk, load)
+        v = 1j * w[:, :, None] * y
+        P_in = 0.5 * np.real(np.sum(md.force * np.conj(v[:, 1, :]), axis=1)) if self.harmonics else np.zeros(lams.size)
+        P_a = np.sum(time_average_batch(Fc, 1j * w[:, None, :] * U), axis=1)
+        P_lin = 0.5 * np.real(np.einsum("pki,ij,pkj->p", np.conj(v), md.C, v))
+        scale = np.maximum(np.abs(P_in), np.finfo(float).tiny)
+        return {"amplitude": np.abs(U[:, 0, 1]) if self.harmonics else np.abs(U[:, 0, 0]),
+                "peak": peak_values(U[:, 0, :]), "P_in": P_in, "P_a": P_a, "P_fluid": P_lin,
+                "balance": (P_in - P_a - P_lin) / scale}
 
     def power_flow(self, x, Omega) -> dict:
         """<P_in> = <f . y'>, absorbed by the nonlinear elements <P_a>, by C <P_fluid>, balance."""

@@ -149,15 +149,14 @@ class ShipHarmonicBalance:
         return x
 
     def candidate_starts(self, Omega):
-        """The linear start and every first-harmonic solution lifted to H harmonics."""
+        """The linear start, then every first-harmonic solution lifted to H harmonics (a generator)."""
         from .first_harmonic import PaperFirstHarmonic
 
-        starts = [self.initial_guess(Omega)]
+        yield self.initial_guess(Omega)
         for X in PaperFirstHarmonic(self.model).all_solutions(Omega):
             x = np.zeros(self.n_unknowns)
             x[1], x[2] = X[0], -X[1]
-            starts.append(x)
-        return starts
+            yield x
 
     # ------------------------------------------------------------ stability
     def variational_system(self, x, Omega, m_max: int | None = None):
@@ -202,6 +201,19 @@ class ShipHarmonicBalance:
         """Complex harmonics (Delta_k, F_k), k = 0..H."""
         F, _, _ = self.force(np.asarray(x, dtype=float), Omega, jacobian=False)
         return HarmonicBasis.to_complex(np.asarray(x)), HarmonicBasis.to_complex(F)
+
+    def observables_batch(self, lams, X) -> dict:
+        """Power flow, amplitude and peak for many points (the force per point, the rest vectorised)."""
+        from ..postprocess.power import peak_values, ship_power_flow_batch
+
+        lams = np.asarray(lams, dtype=float)
+        X = np.asarray(X, dtype=float).reshape(lams.size, self.n_unknowns)
+        F = np.array([self.force(x, w, jacobian=False)[0] for x, w in zip(X, lams)])
+        delta = HarmonicBasis.to_complex(X.T).T
+        force = HarmonicBasis.to_complex(F.T).T
+        out = ship_power_flow_batch(self.model, lams, delta, force)
+        out["peak"] = peak_values(delta)
+        return out
 
     def coefficients(self, x):
         return np.asarray(x, dtype=float)

@@ -77,7 +77,10 @@ def save(branches, path, *, config_text: str | None = None, append: bool = False
                 config_text = next((b.attrs.get("config") for b in items.values() if b.attrs.get("config")), "")
             f.attrs["hbcont_version"] = __version__
             f.attrs["schema_version"] = SCHEMA_VERSION
-            f.attrs["created"] = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
+            now = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
+            if "created" not in f.attrs:
+                f.attrs["created"] = now
+            f.attrs["modified"] = now
             if config_text or "config" not in f.attrs:
                 f.attrs["config"] = config_text or ""
             group = f["branches"] if "branches" in f else f.create_group("branches", track_order=True)

@@ -46,7 +46,7 @@ class PowerLaw:
         e = self.exponent
         if e == 1.0:
             return self.coefficient * u
-        return self.coefficient * u * np.abs(u) ** (e - 1.0)
+        return self.coefficient * np.sign(u) * np.abs(u) ** e  # finite at u = 0 for every e > 0
 
     def derivative(self, u):
         e = self.exponent

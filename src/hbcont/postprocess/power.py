@@ -103,3 +103,55 @@ def peak_value(delta: np.ndarray, samples_per_harmonic: int = 64) -> float:
         s -= d1 / d2
     val = abs(float(np.real(np.sum(delta * np.exp(1j * k * s)))))
     return max(val, float(abs(u[j])))
+
+
+def time_average_batch(U: np.ndarray, V: np.ndarray) -> np.ndarray:
+    """:func:`time_average` for stacks of harmonics, shape (..., H+1) -> (...)."""
+    return np.real(U[..., 0] * np.conj(V[..., 0])) + 0.5 * np.real(np.sum(U[..., 1:] * np.conj(V[..., 1:]), axis=-1))
+
+
+def ship_power_flow_batch(model: ShipModel, Omega: np.ndarray, delta: np.ndarray, force: np.ndarray) -> dict:
+    """:func:`ship_power_flow` for many solutions at once (arrays over points).
+
+    ``Omega`` (npts,), ``delta`` and ``force`` (npts, H+1) complex.
+    """
+    W = np.asarray(Omega, dtype=float)
+    delta = np.asarray(delta, dtype=complex)
+    force = np.asarray(force, dtype=complex)
+    k = np.arange(delta.shape[1])
+    w = W[:, None] * k                                                     # (npts, H+1)
+    Hn = model.receptance(w)                                               # (npts, H+1, n)
+    load = (model.gamma * model.Wc)[None, None, :] * force[:, :, None]
+    gQ = model.wave_shape[None, :] * (model.wave_c0 - model.wave_c2 * W ** 2 + 1j * model.wave_c1 * W)[:, None]
+    if delta.shape[1] > 1:
+        load[:, 1, :] += gQ
+    modal = Hn * load
+    P_a = time_average_batch(force, 1j * w * delta)
+    P_in = 0.5 * np.real(np.sum(gQ / model.gamma * np.conj(1j * W[:, None] * modal[:, 1, :]), axis=1))
+    diss = model.two_zeta_Xi / model.gamma
+    P_fluid = 0.5 * np.sum(diss * w[:, :, None] ** 2 * np.abs(modal) ** 2, axis=(1, 2))
+    scale = np.maximum(np.abs(P_in), np.finfo(float).tiny)
+    Z1 = force[:, 1] / W ** 2
+    return {"amplitude": np.abs(delta[:, 1]), "E_k": 0.5 * W ** 2 * np.abs(Z1) ** 2, "P_in": P_in, "P_a": P_a,
+            "P_fluid": P_fluid, "balance": (P_in - P_a - P_fluid) / scale}
+
+
+def peak_values(delta: np.ndarray, samples_per_harmonic: int = 64) -> np.ndarray:
+    """max_T |u(T)| for many signals given by complex harmonics (npts, H+1)."""
+    delta = np.asarray(delta, dtype=complex)
+    npts, h1 = delta.shape
+    if h1 == 2 and np.all(delta[:, 0] == 0):
+        return np.abs(delta[:, 1])
+    k = np.arange(h1)
+    t = np.linspace(0.0, 2 * np.pi, samples_per_harmonic * h1, endpoint=False)
+    u = np.real(np.exp(1j * np.outer(t, k)) @ delta.T)                   # (nt, npts)
+    j = np.argmax(np.abs(u), axis=0)
+    s = t[j]
+    best = np.abs(u[j, np.arange(npts)])
+    for _ in range(4):  # Newton on du/dt = 0, all points at once
+        e = np.exp(1j * np.outer(s, k))                                  # (npts, H+1)
+        d1 = np.real(np.sum(1j * k * delta * e, axis=1))
+        d2 = np.real(np.sum(-(k ** 2) * delta * e, axis=1))
+        s = s - np.where(d2 != 0, d1 / np.where(d2 != 0, d2, 1.0), 0.0)
+    val = np.abs(np.real(np.sum(delta * np.exp(1j * np.outer(s, k)), axis=1)))
+    return np.maximum(val, best)

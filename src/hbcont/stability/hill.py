@@ -27,6 +27,8 @@ Peletan et al. (2013), Nonlinear Dynamics 71.
 """
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 from .periodic import PeriodicLinearSystem
@@ -35,10 +37,17 @@ SAME_TOL = 1e-3      # relative tolerance for "exponents differ by i k Omega"
 OVERLAP_MIN = 0.9    # eigenvector overlap above which a shifted pair is a copy
 
 
-def _toeplitz(h: np.ndarray, H: int) -> np.ndarray:
+@lru_cache(maxsize=64)
+def _toeplitz_index(H: int):
     j = np.arange(-H, H + 1)
     d = j[:, None] - j[None, :]
-    return np.where(d >= 0, h[np.abs(d)], np.conj(h[np.abs(d)]))
+    return np.abs(d), d < 0
+
+
+def _toeplitz(h: np.ndarray, H: int) -> np.ndarray:
+    idx, neg = _toeplitz_index(H)
+    T = h[idx]
+    return np.where(neg, np.conj(T), T)
 
 
 def hill_matrix(psys: PeriodicLinearSystem, H: int) -> np.ndarray:
@@ -47,11 +56,18 @@ def hill_matrix(psys: PeriodicLinearSystem, H: int) -> np.ndarray:
         raise ValueError(f"harmonics: {H} needs coefficients up to {2 * H}; the system has {psys.h.shape[1] - 1}")
     n = psys.n
     nb = 2 * H + 1
-    j = np.arange(-H, H + 1)
-    M = np.kron(np.eye(nb), psys.A0).astype(complex)
-    M[np.diag_indices_from(M)] -= np.repeat(1j * j * psys.Omega, n)
+    M = np.zeros((nb, n, nb, n), dtype=complex)
+    blocks = np.arange(nb)
+    M[blocks, :, blocks, :] = psys.A0
     for B, R, h in zip(psys.B, psys.R, psys.h):
-        M += np.kron(_toeplitz(h, H), np.outer(B, R))
+        T = _toeplitz(h, H)
+        cols = np.flatnonzero(R)
+        if cols.size == 1:  # the usual case: the term reads one state variable
+            M[:, :, :, cols[0]] += (T[:, None, :] * (B * R[cols[0]])[None, :, None])
+        else:
+            M += T[:, None, :, None] * np.outer(B, R)[None, :, None, :]
+    M = M.reshape(nb * n, nb * n)
+    M.flat[::nb * n + 1] -= np.repeat(1j * np.arange(-H, H + 1) * psys.Omega, n)
     return M
 
 

@@ -85,7 +85,7 @@ def _time_mean(u) -> float:
     return float(np.mean(u))
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class ShipODE:
     """The ship model's vector field ``s' = F(s, g)`` and its Jacobian.
 
@@ -335,7 +335,7 @@ def _finite_slope(law) -> bool:
         return bool(np.all(np.isfinite(law.derivative(np.zeros(1)))))
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class MDOFODE:
     """Vector field and Jacobian of a generic MDOF model (see the module docstring).
 

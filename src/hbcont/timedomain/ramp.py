@@ -33,9 +33,15 @@ continuation), from beyond: the solution stays on the vanishing branch a
 little past the fold (slow passage through a saddle-node: the delay shrinks
 like rate^(2/3)), then takes a few decay times to settle on the other
 branch.  A ramp up therefore jumps slightly above the upper fold frequency
-and a ramp down slightly below the lower one; at dOmega/dT = 1e-4 the
-difference is of the order of 0.01 for the lightly damped isolator of the
-paper.
+and a ramp down slightly below the lower one.  For the rigid ship with
+q = 2 (folds 0.6139 and 0.3322 by continuation) the steepest point of the
+drop is at 0.6297, 0.6267, 0.6210, 0.6175 for rates 3e-4, 1e-4, 3e-5,
+1e-5, and of the rise at 0.3217, 0.3283 for 1e-4, 3e-5.
+
+What the response settles on after a jump need not be the other branch
+of the harmonic balance: the rigid q = 2 ship, dropping from the upper
+branch near 0.62, ends on a 1/3-subharmonic orbit (period 3 P), whose
+one-window envelope alternates from window to window.
 """
 from __future__ import annotations
 
@@ -45,7 +51,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..branch import Branch, Table
-from ..errors import InputError
+from ..errors import InputError, Termination
 from ..options import _Options
 from .equations import as_ode, fourier_coefficients
 from .steady_state import (SteadyStateOptions, SteadyStateResult, _check, _count, _positive, check_integrator,
@@ -213,7 +219,10 @@ class RampResult:
         ``amplitude`` and ``peak``; the jumps table uses the sweep columns
         (``omega_before``, ``omega_after``, ``amplitude_before``,
         ``amplitude_after``, ``index``, ``cause`` = "ramp-drop"/"ramp-rise")
-        plus ``omega`` and ``resolution``.
+        plus ``omega`` and ``resolution``.  ``attrs["termination"]`` is
+        ``"reached-end"`` for a completed ramp (so ``Branch.success`` holds),
+        else the :class:`RampStatus` value; pass the model's scales
+        (``p``, ``q``, ``Omega0``, ``power_scale``, ``config``) in ``attrs``.
         """
         kind = f"ramp-{self.direction}"
         j = self.jumps
@@ -221,7 +230,8 @@ class RampResult:
                       amplitude_before=j.amplitude_before, amplitude_after=j.amplitude_after,
                       index=j.index, cause=np.array([f"ramp-{k}" for k in j.kind], dtype=object),
                       omega=j.omega, resolution=j.resolution)
-        all_attrs = {"harmonics": 1, "termination": self.status.value, "message": self.message,
+        termination = Termination.REACHED_END.value if self.success else self.status.value
+        all_attrs = {"harmonics": 1, "termination": termination, "message": self.message,
                      "ramp_rate": self.rate, "omega_start": self.omega_start, "omega_end": self.omega_end}
         all_attrs.update({f"ramp_{k}": v for k, v in self.options.to_dict().items() if k != "rate"})
         all_attrs.update(attrs or {})
@@ -289,14 +299,15 @@ def detect_jumps(omega, amplitude, *, slope: float = 20.0, contrast: float = 10.
        ``merge`` windows: after a jump the free transient beats with the
        forced response (or the response settles on a subharmonic orbit), and
        the one-window envelope oscillates.
-    3. The jump itself is the monotone stretch of ln A through the first
-       steep pair: back to where the slope falls to the baseline or changes
-       sign (``omega_before``, where the response leaves its branch),
-       forward to the next extremum; its steepest pair gives ``omega``.
-    4. It counts when the envelope after the event (the window past its last
-       steep pair, ``omega_after``) differs from the departure value by
-       ``|ln(A_after / A_before)| >= min_change`` in the jump's direction;
-       otherwise it was, e.g., a resonance passed too fast to be followed.
+    3. The response leaves its branch where, walking back from the first
+       steep pair, the slope falls to the baseline (``omega_before``); the
+       envelope after the event is taken one window past its last steep pair
+       (``omega_after``).  The event is a jump when
+       ``|ln(A_after / A_before)| >= min_change`` (a resonance passed too
+       fast to be followed rises and falls back, and is dropped); its sign
+       makes it a ``"drop"`` or a ``"rise"``.
+    4. The jump itself is the first monotone stretch of ln A in that
+       direction after the departure; its steepest pair gives ``omega``.
 
     Parameters
     ----------
@@ -314,8 +325,8 @@ def detect_jumps(omega, amplitude, *, slope: float = 20.0, contrast: float = 10.
     -------
     Table with ``omega``, ``resolution``, ``kind`` ("drop"/"rise"),
     ``omega_before``, ``omega_after``, ``amplitude_before``,
-    ``amplitude_after``, ``slope`` (steepest |d ln A / d Omega|) and
-    ``index`` (the window after the steepest pair).
+    ``amplitude_after``, ``slope`` (steepest |d ln A / d Omega| of the jump)
+    and ``index`` (the window after the steepest pair).
     """
     omega = np.asarray(omega, dtype=float)
     A = np.asarray(amplitude, dtype=float)
@@ -328,12 +339,15 @@ def detect_jumps(omega, amplitude, *, slope: float = 20.0, contrast: float = 10.
         g = np.abs(d / np.diff(omega))
         res = np.abs(np.diff(omega)) if resolution is None else np.asarray(resolution, dtype=float)
         for first, last, base in _events(g, slope, contrast, merge, baseline):
-            b, e = _monotone_stretch(d, g, first, base)
-            i = b + int(np.argmax(g[b:e]))
+            b = first
+            while b > 0 and g[b - 1] > base:
+                b -= 1
             after = min(last + 1, A.size - 1)
             net = lnA[after] - lnA[b]
-            if abs(net) < min_change or np.sign(net) != np.sign(d[i]):
+            if abs(net) < min_change:
                 continue
+            i0, i1 = _stretch(d, b, last, np.sign(net))
+            i = i0 + int(np.argmax(g[i0:i1 + 1]))
             for k, v in (("omega", 0.5 * (omega[i] + omega[i + 1])), ("resolution", float(res[min(i, res.size - 1)])),
                          ("kind", "drop" if net < 0 else "rise"), ("omega_before", omega[b]),
                          ("omega_after", omega[after]), ("amplitude_before", A[b]),
@@ -341,6 +355,17 @@ def detect_jumps(omega, amplitude, *, slope: float = 20.0, contrast: float = 10.
                 rows[k].append(v)
     dtypes = {"kind": object, "index": int}
     return Table(**{k: np.array(v, dtype=dtypes.get(k, float)) for k, v in rows.items()})
+
+
+def _stretch(d, b, last, sign):
+    """First run of pairs i >= b with sign(d_i) == sign (d = diff ln A), as (first, last)."""
+    i0 = b
+    while i0 < last and np.sign(d[i0]) != sign:
+        i0 += 1
+    i1 = i0
+    while i1 + 1 < d.size and np.sign(d[i1 + 1]) == sign:
+        i1 += 1
+    return i0, i1
 
 
 def _events(g, slope, contrast, merge, baseline):
@@ -362,22 +387,12 @@ def _events(g, slope, contrast, merge, baseline):
     return events
 
 
-def _monotone_stretch(d, g, i, base):
-    """Window range [b, e] of the monotone change of ln A through pair i (d = diff ln A).
-
-    Backwards it stops where the sign changes or the slope drops to the baseline.
-    """
-    sign = np.sign(d[i])
-    b = i
-    while b > 0 and np.sign(d[b - 1]) == sign and g[b - 1] > base:
-        b -= 1
-    e = i
-    while e + 1 < d.size and np.sign(d[e + 1]) == sign:
-        e += 1
-    return b, e + 1
-
-
 # ---------------------------------------------------------------- driver
+
+#: restart budget of a ramp split at kinks: a few zero crossings per forcing cycle
+_CROSSINGS_PER_CYCLE = 8
+_MIN_SEGMENTS = 1000
+
 
 def ramp(system, omega_start: float, omega_end: float, *, initial_state=None,
          options: RampOptions = RampOptions()) -> RampResult:
@@ -406,8 +421,8 @@ def ramp(system, omega_start: float, omega_end: float, *, initial_state=None,
     if initial_state is None:
         start = steady_state(ode, schedule.omega_start, harmonics=1, options=options.settle_options())
         if not start.success:
-            return _empty(RampStatus.SETTLE_FAILED, f"{start.message}; {RampStatus.SETTLE_FAILED.advice}",
-                          direction, schedule, start, start.state, start.nfev, options)
+            return _empty(ode, RampStatus.SETTLE_FAILED, f"{start.message}; {RampStatus.SETTLE_FAILED.advice}",
+                          direction, schedule, start, options)
         s0 = start.state
     else:
         s0 = np.array(initial_state, dtype=float).ravel()
@@ -420,12 +435,34 @@ def ramp(system, omega_start: float, omega_end: float, *, initial_state=None,
     kw = ivp_settings(ode, options.method, options.rtol, options.atol, options.max_step)
     run = integrate(ramp_field(ode, schedule), (0.0, schedule.duration), s0, kw,
                     kinks=ode.kinks if options.split_at_kinks else None, t_eval=grid,
-                    max_segments=max(1000, 8 * W + 8))
-    if not run.success:
-        msg = f"the ramp integration failed at T = {run.t:.6g} (Omega = {schedule.omega(run.t):.6g}): {run.message}"
-        return _empty(RampStatus.INTEGRATION_FAILED, f"{msg}; {RampStatus.INTEGRATION_FAILED.advice}",
-                      direction, schedule, start, run.state, nfev0 + run.nfev, options)
-    out = ode.output(run.samples[:, :W * Nw]).reshape(ode.n_outputs, W, Nw)
+                    max_segments=max(_MIN_SEGMENTS, _CROSSINGS_PER_CYCLE * (W + 1)))
+    if run.success:
+        status = RampStatus.COMPLETED
+        done = W
+    else:
+        status = RampStatus.INTEGRATION_FAILED
+        done = 0 if run.samples is None else run.samples.shape[1] // Nw
+    env = _envelope(ode, run.samples, done, schedule, options)
+    if run.success:
+        msg = (f"ramp {direction} from Omega = {schedule.omega_start:g} to {schedule.omega_end:g} at rate "
+               f"{options.rate:g}: {W} windows, {len(env['jumps'])} jump(s)")
+    else:
+        msg = (f"the ramp integration failed at T = {run.t:.6g} (Omega = {schedule.omega(run.t):.6g}) after "
+               f"{done} of {W} windows: {run.message}; {status.advice}")
+    return RampResult(status=status, message=msg, direction=direction, omega_start=schedule.omega_start,
+                      omega_end=schedule.omega_end, rate=options.rate, start=start, state=run.state,
+                      nfev=nfev0 + run.nfev, options=options, **env)
+
+
+def _envelope(ode, samples, W, schedule, options) -> dict:
+    """Per-window first harmonic, amplitude, peak and jumps of the first W windows."""
+    Nw = options.samples_per_window
+    m = ode.n_outputs
+    if W == 0:
+        z = np.zeros(0)
+        return {"omega": z, "T": z, "resolution": z, "coefficients": np.zeros((0, 3 * m)), "amplitude": z,
+                "peak": z, "jumps": detect_jumps(z, z)}
+    out = ode.output(samples[:, :W * Nw]).reshape(m, W, Nw)
     coeffs = fourier_coefficients(out, 1)                          # (m, W, 3)
     amp = np.hypot(coeffs[0, :, 1], coeffs[0, :, 2])
     Tc = schedule.time_at_phase(2.0 * np.pi * (np.arange(W) + 0.5))
@@ -434,14 +471,8 @@ def ramp(system, omega_start: float, omega_end: float, *, initial_state=None,
     jumps = detect_jumps(om, amp, slope=options.jump_slope, contrast=options.jump_contrast,
                          min_change=options.jump_min_change, merge=options.jump_merge,
                          baseline=options.jump_baseline, resolution=resolution)
-    msg = (f"ramp {direction} from Omega = {schedule.omega_start:g} to {schedule.omega_end:g} at rate "
-           f"{options.rate:g}: {W} windows, {len(jumps)} jump(s)")
-    return RampResult(status=RampStatus.COMPLETED, message=msg, direction=direction,
-                      omega_start=schedule.omega_start, omega_end=schedule.omega_end, rate=options.rate,
-                      omega=om, T=Tc, resolution=resolution,
-                      coefficients=np.moveaxis(coeffs, 0, 1).reshape(W, -1),
-                      amplitude=amp, peak=np.max(np.abs(out[0]), axis=1), jumps=jumps, start=start,
-                      state=run.state, nfev=nfev0 + run.nfev, options=options)
+    return {"omega": om, "T": Tc, "resolution": resolution, "coefficients": np.moveaxis(coeffs, 0, 1).reshape(W, -1),
+            "amplitude": amp, "peak": np.max(np.abs(out[0]), axis=1), "jumps": jumps}
 
 
 def _validate(omega_start, omega_end, options) -> RampSchedule:
@@ -457,9 +488,8 @@ def _validate(omega_start, omega_end, options) -> RampSchedule:
     return schedule
 
 
-def _empty(status, message, direction, schedule, start, state, nfev, options) -> RampResult:
-    z = np.zeros(0)
+def _empty(ode, status, message, direction, schedule, start, options) -> RampResult:
+    """A ramp that did not start: no windows."""
     return RampResult(status=status, message=message, direction=direction, omega_start=schedule.omega_start,
-                      omega_end=schedule.omega_end, rate=options.rate, omega=z, T=z, resolution=z,
-                      coefficients=np.zeros((0, 3)), amplitude=z, peak=z, jumps=detect_jumps(z, z), start=start,
-                      state=np.asarray(state), nfev=nfev, options=options)
+                      omega_end=schedule.omega_end, rate=options.rate, start=start, state=np.asarray(start.state),
+                      nfev=start.nfev, options=options, **_envelope(ode, None, 0, schedule, options))

@@ -16,6 +16,14 @@ then still about ``c_k rho / (1 - rho)`` away from the orbit; lightly
 damped hulls have rho close to 1, so a start from rest can need thousands
 of periods while a start from a harmonic-balance solution needs a few.
 
+The vector field is not smooth where Delta or Delta' cross zero (power
+laws with non-odd exponents); the integrator is restarted at those
+crossings (:func:`integrate`), which removes a period-to-period scatter of
+~1e-7 that would otherwise hide convergence.  With p < 1 the law has an
+infinite slope at the crossings and the scatter stays near 1e-7: use
+``tol`` of about 1e-6 there.  A response that repeats only every m periods
+(a subharmonic orbit) stops with status ``subharmonic``.
+
 One more period is then sampled at N equidistant times (dense output) and
 analysed: real Fourier coefficients of the analysed coordinates (Delta for
 the ship, the element coordinates for an MDOF model) in hbcont's ordering
@@ -95,7 +103,8 @@ class Integration:
     """Outcome of :func:`integrate` over one time span.
 
     ``state`` is the state at the end of the span (or where it failed),
-    ``samples`` the states at ``t_eval`` (None without t_eval), ``amplitude``
+    ``samples`` the states at ``t_eval`` (None without t_eval; on failure
+    those reached before it), ``amplitude``
     the largest |s_i| at the start and the integrator's steps (only without
     t_eval), ``last_step`` a step size to start the next span with.
     """
@@ -178,7 +187,9 @@ def integrate(fun, t_span, s0, settings: dict, *, kinks=None, t_eval=None, first
             if sol.t.size >= 3:
                 last = float(sol.t[-2] - sol.t[-3])
         if sol.status == -1:
-            return Integration(False, sol.message, float(sol.t[-1]) if sol.t.size else t, s, None, amp, nfev, seg, last)
+            partial = np.hstack(pieces) if te is not None else None
+            return Integration(False, sol.message, float(sol.t[-1]) if sol.t.size else t, s, partial, amp, nfev, seg,
+                               last)
         if sol.status == 1:
             hit = [(ev[0], j) for j, ev in enumerate(sol.t_events) if ev.size]
             t_new, i = min(hit)
@@ -452,8 +463,8 @@ def steady_state(system, Omega: float, *, harmonics: int = 7, initial_state=None
     --------
     >>> from hbcont.models.mdof import duffing
     >>> res = steady_state(duffing(), 1.0, harmonics=3)
-    >>> res.success, round(res.observables["amplitude"], 4)  # doctest: +SKIP
-    (True, ...)
+    >>> res.success, round(res.observables["amplitude"], 3)
+    (True, 0.731)
     """
     ode = as_ode(system)
     s = _validate(ode, Omega, harmonics, initial_state, options)
