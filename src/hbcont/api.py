@@ -11,7 +11,7 @@ import numpy as np
 from . import __version__
 from .branch import Branch, Table
 from .config import SECTIONS, Config, config_from_text, load_config
-from .continuation.palc import continue_branch
+from .continuation.palc import ContinuationResult, continue_branch
 from .continuation.sweep import natural_sweep
 from .errors import ConvergenceError, InputError, Termination
 from .hb.first_harmonic import PaperFirstHarmonic
@@ -404,6 +404,151 @@ def concatenate(first: Branch, second: Branch) -> Branch:
                   coefficients=np.concatenate([first.coefficients, second.coefficients[1:]]), arrays=arrays,
                   folds=cat(first.folds, second.folds, n - 1), bifurcations=cat(first.bifurcations, second.bifurcations, n - 1),
                   jumps=first.jumps, attrs=attrs)
+
+
+def fold_curves(config, param: str, value_range, *, harmonics: int | None = None, log: bool | None = None,
+                seeds: int = 5, options: ContinuationOptions | None = None, raise_on_failure: bool = False,
+                should_stop=None, **overrides) -> list:
+    """Continue every fold of the response curve in (Omega, param); locate the cusps.
+
+    Parameters
+    ----------
+    config : path, dict or Config
+    param : str
+        Any numeric config key ``section.key`` (``isolator.damping``, ``isolator.q``,
+        ``wave.amplitude``, ``duffing.damping``, ...).
+    value_range : (float, float)
+        The window of the parameter.  Folds are collected from one-parameter
+        branches at the config's value of ``param`` (clipped into the window)
+        and at ``seeds`` values spread over the window (log-spaced when
+        ``log``), since fold curves need not be connected: new jump regions can
+        appear inside the window.  Every fold not already on a computed curve
+        starts a new curve.
+    log : bool, optional
+        Continue in log(param); default: when the window spans a factor 10 or more.
+    seeds : int
+        Number of window values searched for folds besides the config value (default 5).
+
+    Returns
+    -------
+    list of Branch of kind ``"fold-curve"``: ``omega`` and ``param_value`` along the
+    curve, ``amplitude`` (first harmonic of the first unknown coordinate),
+    ``coefficients``, and ``cusps`` (param_value, omega, amplitude, precision).
+    A cusp is a turning point of the fold curve in the parameter: on one side of
+    it the jump region exists, on the other it does not.
+
+    Note: for the ship, Omega = omega_e / Omega0 with Omega0 = sqrt(K a^(q-1)/M)
+    at each parameter value, so for q != 1 and param wave.amplitude the axis
+    scales with the parameter.
+    """
+    from .continuation.fold_curve import FoldCurveSystem
+
+    cfg = load_config(config).with_overrides(harmonics=harmonics, **overrides)
+    section, _, key = param.partition(".")
+    lo, hi = sorted(float(v) for v in value_range)
+    if lo == hi:
+        raise InputError("range", value_range, "give two different parameter values")
+    base_cfg = cfg.set_value(param, cfg.sections.get(section, {}).get(key, lo))
+    mu0 = float(np.clip(base_cfg.sections[section][key], lo, hi))
+    if log is None:
+        log = lo > 0 and hi / lo >= 10.0
+    if log and lo <= 0:
+        raise InputError("range", value_range, "a logarithmic parameter needs positive values")
+    opts = options or ContinuationOptions()
+
+    def factory(mu):
+        return build_system(cfg.set_value(param, float(mu)))
+
+    grid = np.geomspace(lo, hi, seeds) if log else np.linspace(lo, hi, seeds)
+    curves, systems = [], []
+    for mu_s in [mu0] + [float(v) for v in grid if not np.isclose(v, mu0)]:
+        if should_stop is not None and should_stop():
+            break
+        branch = trace(cfg.set_value(param, mu_s), stability=False, raise_on_failure=False, should_stop=should_stop)
+        if not len(branch.folds):
+            continue
+        system_s = factory(mu_s)
+        for i_f, w_f in zip(branch.folds.index, branch.folds.omega):
+            x_f = system_s.from_coefficients(branch.coefficients[int(i_f)])
+            if any(_on_curve(c, fsc, mu_s, x_f, w_f) for c, fsc in zip(curves, systems)):
+                continue  # already on a computed curve (e.g. the other fold of a pair, through its cusp)
+            _, Jx, _ = system_s.linearize(x_f, float(w_f), True)
+            null = np.linalg.svd(Jx)[2][-1]
+            fs = FoldCurveSystem(factory, null, log=log)
+            z0 = np.append(x_f, float(w_f))
+            parts = [continue_branch(fs, z0, fs.lam(mu_s), fs.lam(end), options=opts, should_stop=should_stop,
+                                     window=(fs.lam(lo), fs.lam(hi)),
+                                     on_step=lambda st, fs=fs: fs.update_border(st.x, st.lam))
+                     if not np.isclose(mu_s, end, rtol=1e-12, atol=0.0) else None
+                     for end in (hi, lo)]
+            curves.append(_fold_curve_branch(fs, parts, param, log, cfg, len(curves), system_s))
+            systems.append(fs)
+    if raise_on_failure:
+        for c in curves:
+            _check_result(c, True)
+    return curves
+
+
+def _on_curve(curve, fs, mu, x, omega, tol=1e-7):
+    """Does the fold (x, omega) at parameter mu lie on ``curve``?
+
+    Each crossing of mu by the curve is interpolated and corrected onto the
+    fold system at fixed mu; the fold is on the curve when one corrected
+    crossing equals it.
+    """
+    pv = curve.arrays["param_value"]
+    lam = np.array([fs.lam(v) for v in pv])
+    target = fs.lam(mu)
+    d = lam - target
+    for i in np.nonzero(np.sign(d[:-1]) * np.sign(d[1:]) <= 0)[0]:
+        if d[i] == d[i + 1]:
+            continue
+        s = d[i] / (d[i] - d[i + 1])
+        w = curve.omega[i] + s * (curve.omega[i + 1] - curve.omega[i])
+        if abs(w - omega) > 0.1 * max(abs(curve.omega[i + 1] - curve.omega[i]), 1e-3):
+            continue
+        c = curve.coefficients[i] + s * (curve.coefficients[i + 1] - curve.coefficients[i])
+        z0 = np.append(np.asarray(c, dtype=float), w)
+        r = newton(lambda z: fs.linearize(z, target, False)[:2], z0, NewtonOptions(xtol=1e-11, max_iter=20))
+        if r.converged and abs(r.x[-1] - omega) <= tol * max(1.0, abs(omega)):
+            return True
+    return False
+
+
+def _fold_curve_branch(fs, parts, param, log, cfg, k, system0) -> Branch:
+    up, down = parts
+    if up is None or down is None:  # started at a window edge: one direction only
+        only = up if up is not None else down
+        empty = ContinuationResult(np.zeros(0), np.zeros((0, only.x.shape[1])), np.zeros((0, only.x.shape[1] + 1)),
+                                   [], Termination.REACHED_END, "started at the window edge", {})
+        up, down = (only, empty) if up is not None else (empty, only)
+    z = np.concatenate([down.x[::-1], up.x[1:]]) if len(down.x) else up.x
+    lam = np.concatenate([down.lam[::-1], up.lam[1:]]) if len(down.lam) else up.lam
+    if not len(up.x):
+        z, lam = down.x[::-1], down.lam[::-1]
+    mu = np.array([fs.mu(v) for v in lam])
+    n_down = len(down.lam)
+    off = max(n_down - 1, 0)
+    cusp_rows = [(n_down - 1 - i, f) for i, f in down.folds] + [(off + i, f) for i, f in up.folds]
+    X, W = z[:, :-1], z[:, -1]
+    coeffs = np.array([system0.coefficients(x) for x in X]).reshape(len(W), -1)
+    amp = np.hypot(coeffs[:, 1], coeffs[:, 2]) if coeffs.shape[1] > 2 else np.abs(coeffs[:, 0])
+    worst = next((r for r in (up, down) if r.termination is not Termination.REACHED_END), up)
+    attrs = {"param": param, "log_param": bool(log), "termination": worst.termination.value,
+             "message": f"up: {up.message}; down: {down.message}", "config": cfg.text,
+             "harmonics": system0.harmonics, "counters": {"up": up.counters, "down": down.counters}}
+    attrs.update({k2: v for k2, v in system0.attrs().items() if k2 not in attrs})
+    b = Branch(name=f"fold-curve-{k}", kind="fold-curve", omega=W, coefficients=coeffs,
+               arrays={"amplitude": amp, "param_value": mu}, attrs=attrs)
+    if cusp_rows:
+        idx = np.array([i for i, _ in cusp_rows], dtype=int)
+        b.cusps = Table(param_value=np.array([fs.mu(f.lam) for _, f in cusp_rows]),
+                        omega=np.array([f.x[-1] for _, f in cusp_rows]),
+                        amplitude=np.array([float(np.hypot(*system0.coefficients(f.x[:-1])[1:3]))
+                                            if coeffs.shape[1] > 2 else abs(f.x[0]) for _, f in cusp_rows]),
+                        index=idx, precision=np.array([f.precision for _, f in cusp_rows]),
+                        status=np.array([f.status for _, f in cusp_rows], dtype=object))
+    return b
 
 
 def compare(config, *, step: float | None = None, name: str = "continuation", raise_on_failure: bool = True,

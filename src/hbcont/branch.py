@@ -12,7 +12,7 @@ import numpy as np
 
 #: per-point arrays of a branch, in storage order (all optional but omega/coefficients)
 POINT_ARRAYS = ("amplitude", "peak", "E_k", "P_in", "P_a", "P_fluid", "balance",
-                "stable", "multipliers", "newton_iterations")
+                "stable", "multipliers", "newton_iterations", "param_value")
 
 
 class Table:
@@ -62,6 +62,11 @@ def _bif_empty():
                        dtypes={"index": int, "kind": object, "status": object})
 
 
+def _cusps_empty():
+    return Table.empty("param_value", "omega", "amplitude", "index", "precision", "status",
+                       dtypes={"index": int, "status": object})
+
+
 def _jumps_empty():
     return Table.empty("omega_before", "omega_after", "amplitude_before", "amplitude_after",
                        "index", "cause", dtypes={"index": int, "cause": object})
@@ -97,6 +102,7 @@ class Branch:
     folds: Table = field(default_factory=_folds_empty)
     bifurcations: Table = field(default_factory=_bif_empty)
     jumps: Table = field(default_factory=_jumps_empty)
+    cusps: Table = field(default_factory=_cusps_empty)
     attrs: dict = field(default_factory=dict)
 
     def __getattr__(self, name):
@@ -184,6 +190,13 @@ class Branch:
         out["folds"] = list(self.folds.rows())
         out["jumps"] = list(self.jumps.rows())
         out["bifurcations"] = list(self.bifurcations.rows())
+        if len(self.cusps):
+            out["cusps"] = list(self.cusps.rows())
+        if "param" in self.attrs:
+            out["param"] = self.attrs["param"]
+            pv = self.arrays.get("param_value")
+            if pv is not None and len(pv):
+                out["param_range"] = [float(np.min(pv)), float(np.max(pv))]
         out["jump_regions"] = [list(r) for r in self.jump_regions()]
         out["segments"] = self.segments()
         return out

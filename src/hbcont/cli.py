@@ -100,6 +100,15 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--direction", choices=("up", "down"), required=True)
     s.add_argument("--step", type=_positive_float, help="frequency step (default analysis.sweep_step)")
 
+    f = sub.add_parser("folds", help="continue the folds in (Omega, PARAM) and locate the cusps")
+    f.add_argument("config", help="TOML config file")
+    f.add_argument("--param", required=True, help="any numeric config key section.key, e.g. isolator.damping")
+    f.add_argument("--range", nargs=2, type=float, required=True, metavar=("A", "B"), help="parameter window")
+    f.add_argument("-o", "--output", required=True, help="output HDF5 file")
+    f.add_argument("--harmonics", type=_harmonics, help="number of harmonics H")
+    f.add_argument("--log", choices=("auto", "yes", "no"), default="auto",
+                   help="continue in log(param) (auto: when the window spans a factor 10)")
+
     r = sub.add_parser("run", help="trace a config end to end: HDF5 file, PNG figure and a summary")
     r.add_argument("config", help="TOML config file")
     r.add_argument("-o", "--output-dir", default="results", help="output folder (default: results)")
@@ -188,6 +197,30 @@ def cmd_trace(args, stop):
                                          name=args.name, direction=args.direction, should_stop=st),
                     args.output, stop, "trace")
     print(_one_line(b, args.output))
+
+
+def cmd_folds(args, stop):
+    from . import api
+    from .io.hdf5 import save
+    _check_output(args.output)
+    cfg = api.load_config(args.config)
+    cfg.set_value(args.param, args.range[0])  # validates the key and the value range
+    cfg.set_value(args.param, args.range[1])
+    log = {"auto": None, "yes": True, "no": False}[args.log]
+    curves = api.fold_curves(cfg, args.param, tuple(args.range), harmonics=args.harmonics, log=log,
+                             should_stop=stop)
+    if not curves:
+        raise _Failure(f"no fold found for {args.param} in [{args.range[0]:g}, {args.range[1]:g}] "
+                       f"(the response curve has no jump there); nothing was saved")
+    save(curves, args.output, append=True)
+    for c in curves:
+        pv = c.arrays["param_value"]
+        print(f"{c.name}: {len(c)} points, {args.param} {pv.min():.6g}..{pv.max():.6g}, {c.termination}")
+        for row in c.cusps.rows():
+            print(f"  cusp at {args.param} = {row['param_value']:.10g}, Omega = {row['omega']:.10g} ({row['status']})")
+    print(f"saved to {args.output}")
+    if stop():
+        raise _Interrupted(f"folds interrupted; partial fold curves saved to {args.output}")
 
 
 def cmd_compare(args, stop):
@@ -324,13 +357,18 @@ def _text_summary(s: dict, indent=""):
     for bf in s.get("bifurcations", []):
         if bf["kind"] != "fold":  # folds are listed above
             lines.append(f"{indent}  {bf['kind']} at Omega = {bf['omega']:.10g}, amplitude {bf['amplitude']:.6g}")
+    if s.get("param"):
+        lines.append(f"{indent}  fold curve in {s['param']} over {s.get('param_range')}")
+    for c in s.get("cusps", []):
+        lines.append(f"{indent}  cusp at {s.get('param')} = {c['param_value']:.10g}, Omega = {c['omega']:.10g} "
+                     f"({c['status']})")
     for seg in s.get("segments", []):
         lines.append(f"{indent}  {'stable  ' if seg['stable'] else 'unstable'} Omega {seg['omega_start']:.8g} -> "
                      f"{seg['omega_end']:.8g} ({seg['points']} points)")
     return "\n".join(lines)
 
 
-COMMANDS = {"trace": cmd_trace, "compare": cmd_compare, "sweep": cmd_sweep, "run": cmd_run, "info": cmd_info, "plot": cmd_plot}
+COMMANDS = {"trace": cmd_trace, "compare": cmd_compare, "folds": cmd_folds, "sweep": cmd_sweep, "run": cmd_run, "info": cmd_info, "plot": cmd_plot}
 
 
 def main(argv=None) -> int:

@@ -102,5 +102,68 @@ def locate_fold(system, left, right, options, max_iter: int = 12) -> FoldPoint:
             if np.dot(nv, tx) < 0:
                 nv = -nv
             return FoldPoint(x, float(lam), nv, float(dlam), "located", evals)
-    xs = x0 + s * (x1 - x0)
-    return FoldPoint(xs, float(l0 + s * (l1 - l0)), tx / np.linalg.norm(tx), float(bracket), "bracketed", evals)
+    return _locate_by_chord(system, left, right, options, evals)
+
+
+def _locate_by_chord(system, left, right, options, evals, max_iter: int = 60):
+    """Fallback: regula falsi (Illinois) on d lam / ds along the chord between the two points.
+
+    Each trial point is corrected onto the branch on the hyperplane orthogonal
+    to the chord; its tangent's lam-component is the test function.  Slower
+    than the augmented Newton iteration but needs no second derivatives, so it
+    also works when those are noisy (e.g. a fold of a fold curve).
+    """
+    (x0, l0, t0), (x1, l1, t1) = left, right
+    ya = np.append(x0, l0)
+    d = np.append(x1, l1) - ya
+    n = x0.size
+
+    def corrected(s):
+        nonlocal evals
+        yp = ya + s * d
+        y = yp.copy()
+        for _ in range(30):
+            r, Jx, Jl = system.linearize(y[:n], y[n], True)
+            evals += 1
+            A = np.zeros((n + 1, n + 1))
+            A[:n, :n] = Jx
+            A[:n, n] = Jl
+            A[n] = d
+            dy = np.linalg.solve(A, -np.append(r, np.dot(d, y - yp)))
+            y = y + dy
+            if np.linalg.norm(dy) <= 1e-13 * (np.linalg.norm(y) + options.x_floor):
+                break
+        r, Jx, Jl = system.linearize(y[:n], y[n], True)
+        evals += 1
+        A[:n, :n] = Jx
+        A[:n, n] = Jl
+        A[n] = d
+        t = np.linalg.solve(A, np.eye(n + 1)[n])
+        return y, t[-1] / np.linalg.norm(t), t
+
+    a, b = 0.0, 1.0
+    fa = t0[-1] / np.linalg.norm(t0)
+    fb = t1[-1] / np.linalg.norm(t1)
+    side = 0
+    y, t = ya, t0
+    prev = None
+    for _ in range(max_iter):
+        s = (a * fb - b * fa) / (fb - fa)
+        y, fs, t = corrected(s)
+        if prev is not None and abs(y[n] - prev) <= options.fold_tol * max(1.0, abs(y[n])) or fs == 0.0:
+            nv = t[:n] / np.linalg.norm(t[:n])
+            return FoldPoint(y[:n], float(y[n]), nv, float(abs(y[n] - prev)) if prev is not None else 0.0,
+                             "located", evals)
+        prev = y[n]
+        if fs * fb > 0:
+            b, fb = s, fs
+            if side == -1:
+                fa *= 0.5
+            side = -1
+        else:
+            a, fa = s, fs
+            if side == 1:
+                fb *= 0.5
+            side = 1
+    nv = t[:n] / np.linalg.norm(t[:n])
+    return FoldPoint(y[:n], float(y[n]), nv, float(abs(l1 - l0)), "bracketed", evals)

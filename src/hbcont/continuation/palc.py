@@ -222,14 +222,15 @@ def _solve_at(system, x0, lam, opts: ContinuationOptions):
 
 
 def continue_branch(system, x0, lam0: float, lam_end: float, *, options: ContinuationOptions = ContinuationOptions(),
-                    should_stop=None, window=None, tangent_hint=None, ds0=None) -> ContinuationResult:
+                    should_stop=None, window=None, tangent_hint=None, ds0=None, on_step=None) -> ContinuationResult:
     """Follow the branch through ``(x0, lam0)`` until lam leaves the window.
 
     The window is ``[lam0, lam_end]`` (or ``window=(lo, hi)``).  Folds (sign
     changes of d lam / ds) are located by :func:`locate_fold` and inserted into
     the point list, so that segments split exactly there.  The last point is
     corrected onto the window edge exactly.  ``tangent_hint`` and ``ds0``
-    restart a stored branch exactly where it stopped (resume).
+    restart a stored branch exactly where it stopped (resume).  ``on_step(stepper)``
+    is called after every accepted step.
     """
     lo, hi = window if window is not None else (min(lam0, lam_end), max(lam0, lam_end))
     direction = 1.0 if lam_end >= lam0 else -1.0
@@ -250,6 +251,8 @@ def continue_branch(system, x0, lam0: float, lam_end: float, *, options: Continu
         except StepFailure as exc:
             term, msg = Termination.DS_BELOW_MIN, f"{exc}; {Termination.DS_BELOW_MIN.advice}"
             break
+        if on_step is not None:
+            on_step(st)
         if options.detect_folds and np.sign(st.t[-1]) != np.sign(ts[-1][-1]) and st.t[-1] != 0:
             fold = locate_fold(system, (xs[-1], lams[-1], ts[-1]), (st.x, st.lam, st.t), options)
             st.counters["linearize"] += fold.evaluations

@@ -22,7 +22,7 @@ from ..branch import POINT_ARRAYS, Branch, Table
 from ..errors import FileFormatError, InputError
 
 SCHEMA_VERSION = 1
-_TABLES = ("folds", "bifurcations", "jumps")
+_TABLES = ("folds", "bifurcations", "jumps", "cusps")
 _STR = h5py.string_dtype()
 
 

@@ -71,6 +71,57 @@ def hill_matrix(psys: PeriodicLinearSystem, H: int) -> np.ndarray:
     return M
 
 
+@lru_cache(maxsize=64)
+def _real_basis(H: int):
+    """Q: real coefficients [a0, a1, b1, ...] -> two-sided complex u_j (j = -H..H), its inverse, and d/dtheta."""
+    nb = 2 * H + 1
+    Q = np.zeros((nb, nb), dtype=complex)
+    Q[H, 0] = 1.0
+    for k in range(1, H + 1):
+        Q[H + k, 2 * k - 1] = 0.5
+        Q[H + k, 2 * k] = -0.5j
+        Q[H - k, 2 * k - 1] = 0.5
+        Q[H - k, 2 * k] = 0.5j
+    D = np.zeros((nb, nb))
+    k = np.arange(1, H + 1)
+    D[2 * k - 1, 2 * k] = k
+    D[2 * k, 2 * k - 1] = -k
+    return Q, np.linalg.inv(Q), D
+
+
+def hill_matrix_real(psys: PeriodicLinearSystem, H: int) -> np.ndarray:
+    """The Hill matrix in real Fourier coefficients (same spectrum as :func:`hill_matrix`).
+
+    Perturbations ``e^{lambda t} p(t)`` with p in real coefficients give
+    ``lambda P = (I x A0 + sum_j T(h_j) x B_j R_j^T - Omega D x I) P`` where
+    T(h) is the real matrix of "multiply by h(theta) and project" and D the
+    derivative; real arithmetic makes the eigen-solve about four times cheaper.
+    """
+    if psys.h.shape[1] < 2 * H + 1:
+        raise ValueError(f"harmonics: {H} needs coefficients up to {2 * H}; the system has {psys.h.shape[1] - 1}")
+    n = psys.n
+    nb = 2 * H + 1
+    Q, Qi, D = _real_basis(H)
+    M = np.zeros((nb, n, nb, n))
+    blocks = np.arange(nb)
+    M[blocks, :, blocks, :] = psys.A0
+    M -= psys.Omega * D[:, None, :, None] * np.eye(n)[None, :, None, :]
+    for B, R, h in zip(psys.B, psys.R, psys.h):
+        T = (Qi @ _toeplitz(h, H) @ Q).real
+        cols = np.flatnonzero(R)
+        if cols.size == 1:
+            M[:, :, :, cols[0]] += T[:, None, :] * (B * R[cols[0]])[None, :, None]
+        else:
+            M += T[:, None, :, None] * np.outer(B, R)[None, :, None, :]
+    return M.reshape(nb * n, nb * n)
+
+
+def _to_complex_vectors(V, n, H):
+    """Eigenvectors of the real Hill matrix expressed in the complex (j = -H..H) blocks."""
+    Q, _, _ = _real_basis(H)
+    return np.einsum("jc,cin->jin", Q, V.reshape(2 * H + 1, n, -1)).reshape(V.shape)
+
+
 def _centring(V, n, H):
     """|harmonic centroid| of each eigenvector's energy, ties broken by its spread."""
     energy = np.sum(np.abs(V.reshape(2 * H + 1, n, -1)) ** 2, axis=1)
@@ -79,12 +130,16 @@ def _centring(V, n, H):
     return np.abs(j @ energy) / total + 1e-3 * (np.abs(j) @ energy) / total
 
 
-def _has_shifted_pair(lam, Omega):
-    """True when two exponents differ by a multiple of i Omega (possible copies)."""
+def _has_shifted_pair(lam, Omega, tol=1e-7):
+    """True when two picked exponents differ by a multiple of i Omega (possible copies).
+
+    The smallest-|Im| picks are the best-resolved copies, so a tight tolerance
+    suffices; a hit triggers the eigenvector test of :func:`_is_copy`.
+    """
     r = lam - 1j * Omega * np.rint(lam.imag / Omega)
     d = np.abs(r[:, None] - r[None, :])
     np.fill_diagonal(d, np.inf)
-    return bool(np.any(d <= SAME_TOL * (np.abs(r)[:, None] + Omega)))
+    return bool(np.any(d <= tol * (np.abs(r)[:, None] + Omega)))
 
 
 def _is_copy(lam, Vb, i, p, Omega):
@@ -125,15 +180,17 @@ def _pick_distinct(lam, V, n, H, Omega, score):
 def floquet_exponents(psys: PeriodicLinearSystem, H: int, sorting: str = "imaginary") -> np.ndarray:
     """The n Floquet exponents (time units of the model), sorted by real part, largest first."""
     n = psys.n
-    M = hill_matrix(psys, H)
+    M = hill_matrix_real(psys, H)
     if sorting == "imaginary":
         lam = np.linalg.eigvals(M)
         pick = np.argsort(np.abs(lam.imag), kind="stable")[:n]
         if _has_shifted_pair(lam[pick], psys.Omega):
             lam, V = np.linalg.eig(M)
+            V = _to_complex_vectors(V, n, H)
             pick = _pick_distinct(lam, V, n, H, psys.Omega, np.abs(lam.imag))
     elif sorting == "symmetry":
         lam, V = np.linalg.eig(M)
+        V = _to_complex_vectors(V, n, H)
         pick = _pick_distinct(lam, V, n, H, psys.Omega, _centring(V, n, H))
     else:
         raise ValueError(f"sorting: {sorting!r} is not allowed; use 'imaginary' or 'symmetry'")
