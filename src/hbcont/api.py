@@ -9,11 +9,11 @@ from __future__ import annotations
 import numpy as np
 
 from . import __version__
-from .branch import Branch, Table
+from .branch import Branch, Table, validate_name
 from .config import SECTIONS, Config, config_from_text, load_config
 from .continuation.palc import ContinuationResult, continue_branch
 from .continuation.sweep import natural_sweep
-from .errors import ConvergenceError, InputError, Termination
+from .errors import ConvergenceError, FileFormatError, InputError, Termination, as_real
 from .hb.first_harmonic import PaperFirstHarmonic
 from .hb.mdof_residual import MDOFHarmonicBalance
 from .hb.ship_residual import ShipHarmonicBalance
@@ -139,6 +139,9 @@ def solve(config, omega: float, *, x0=None, stability: bool = True, name: str = 
     solution); distinct converged solutions are returned sorted by amplitude.
     """
     cfg = load_config(config).with_overrides(**overrides)
+    omega = as_real("omega", omega, "use a frequency > 0")
+    if omega <= 0:
+        raise InputError("omega", omega, "use a frequency > 0")
     system = build_system(cfg)
     opts = newton_options or NewtonOptions()
     starts = [np.asarray(x0, dtype=float)] if x0 is not None else system.candidate_starts(omega)
@@ -170,7 +173,8 @@ def make_branch(system, lam, xs, *, name: str, kind: str, attrs: dict | None = N
         obs = [system.observables(x, w) for x, w in zip(xs, lam)]
         keys = obs[0].keys() if obs else ("amplitude", "peak", "E_k", "P_in", "P_a", "P_fluid", "balance")
         arrays = {k: np.array([o[k] for o in obs], dtype=float) for k in keys}
-    coeffs = np.array([system.coefficients(x) for x in xs]).reshape(len(lam), -1)
+    width = np.size(system.coefficients(np.zeros(system.n_unknowns)))
+    coeffs = np.array([system.coefficients(x) for x in xs]).reshape(len(lam), width)
     all_attrs = system.attrs()
     all_attrs.update(attrs or {})
     return Branch(name=name, kind=kind, omega=lam, coefficients=coeffs, arrays=arrays, attrs=all_attrs, **tables)
@@ -209,6 +213,10 @@ def sweep(config, direction: str = "up", step: float | None = None, *, name: str
     """
     if direction not in ("up", "down"):
         raise InputError("direction", direction, 'use "up" or "down"')
+    if step is not None and as_real("step", step, "use a frequency step > 0") <= 0:
+        raise InputError("step", step, "use a frequency step > 0")
+    _check_option_types(options=(options, SweepOptions), newton_options=(newton_options, NewtonOptions),
+                        stability_options=(stability_options, StabilityOptions))
     cfg = load_config(config).with_overrides(**overrides)
     a = cfg.analysis
     opts = options or SweepOptions()
@@ -235,28 +243,71 @@ def sweep(config, direction: str = "up", step: float | None = None, *, name: str
     return branch
 
 
+def _check_option_types(**pairs):
+    for name, (value, cls) in pairs.items():
+        if value is not None and not isinstance(value, cls):
+            raise InputError(name, type(value).__name__, f"pass a hbcont.options.{cls.__name__} (or None)")
+
+
+def _continuation_options(options, analysis) -> ContinuationOptions:
+    """Explicit options win; otherwise the config's analysis.max_steps / analysis.ds_max on top of the defaults."""
+    if options is not None:
+        if not isinstance(options, ContinuationOptions):
+            raise InputError("options", type(options).__name__, "pass a hbcont.options.ContinuationOptions")
+        return options
+    base = ContinuationOptions()
+    changes = {k: analysis[k] for k in ("max_steps", "ds_max") if k in analysis}
+    if "ds_max" in changes and changes["ds_max"] < base.ds0:
+        changes["ds0"] = changes["ds_max"]
+    return base.replace(**changes) if changes else base
+
+
 def _continuation_branch(system, cfg, result, *, name, direction, opts, stability=True,
-                         stability_options: StabilityOptions | None = None) -> Branch:
-    lam, xs = list(result.lam), list(result.x)
-    fold_idx = [i for i, _ in result.folds]
-    fold_pts = [f for _, f in result.folds]
-    stab = None
-    bif_rows = []
-    if stability and len(lam):
-        sopts = stability_options or StabilityOptions()
-        stab = branch_stability(system, lam, xs, fold_idx, sopts, opts)
-        lam, xs, stab, fold_idx, bif_rows = _insert_bifurcations(system, lam, xs, stab, fold_idx, sopts)
-    counters = dict(result.counters, points=len(lam))
+                         stability_options: StabilityOptions | None = None, should_stop=None) -> Branch:
+    counters = dict(result.counters, points=len(result.lam))
     attrs = {"termination": result.termination.value, "message": result.message, "config": cfg.text,
-             "direction": direction, "counters": counters, "options": opts.to_dict()}
-    branch = make_branch(system, lam, xs, name=name, kind="continuation", attrs=attrs)
-    if fold_idx:
-        idx = np.array(fold_idx, dtype=int)
-        branch.folds = Table(omega=np.array([f.lam for f in fold_pts]), amplitude=branch.amplitude[idx],
-                             index=idx, precision=np.array([f.precision for f in fold_pts]),
-                             status=np.array([f.status for f in fold_pts], dtype=object))
-    if stab is not None:
-        _attach_stability(branch, stab, bif_rows)
+             "direction": direction, "counters": counters, "options": opts.to_dict(), "stability": bool(stability)}
+    branch = make_branch(system, result.lam, result.x, name=name, kind="continuation", attrs=attrs)
+    if result.folds:
+        idx = np.array([i for i, _ in result.folds], dtype=int)
+        pts = [f for _, f in result.folds]
+        branch.folds = Table(omega=np.array([f.lam for f in pts]), amplitude=branch.amplitude[idx], index=idx,
+                             precision=np.array([f.precision for f in pts]),
+                             status=np.array([f.status for f in pts], dtype=object))
+    if stability and len(branch):
+        branch = add_stability(system, branch, stability_options, opts, should_stop)
+    return branch
+
+
+def add_stability(system, branch: Branch, options: StabilityOptions | None = None,
+                  continuation_options: ContinuationOptions | None = None, should_stop=None) -> Branch:
+    """Floquet multipliers (Hill) and labels at every point, bifurcations located and inserted.
+
+    If ``should_stop()`` turns true during the computation the branch is
+    returned without stability (``attrs["stability"]`` stays True so that a
+    resumed run computes it).
+    """
+    sopts = options or StabilityOptions()
+    copts = continuation_options or ContinuationOptions()
+    xs = [system.from_coefficients(c) for c in branch.coefficients]
+    fold_idx = [int(i) for i in branch.folds.index]
+    stab = branch_stability(system, list(branch.omega), xs, fold_idx, sopts, copts, should_stop=should_stop,
+                            breaks=branch.piece_starts()[1:])
+    if stab is None:
+        branch.attrs["message"] = branch.attrs.get("message", "") + "; stability not computed (interrupted)"
+        if branch.termination == Termination.REACHED_END.value:
+            branch.attrs["termination"] = Termination.USER_STOP.value
+        return branch
+    lam, xs, stab, new_folds, bif_rows = _insert_bifurcations(system, list(branch.omega), xs, stab, fold_idx, sopts)
+    if len(lam) != len(branch):
+        folds = branch.folds.columns
+        branch = make_branch(system, lam, xs, name=branch.name, kind=branch.kind, attrs=branch.attrs)
+        if len(folds.get("omega", [])):
+            folds["index"] = np.array(new_folds, dtype=int)
+            folds["amplitude"] = branch.amplitude[folds["index"]]
+            branch.folds = Table(**folds)
+        branch.attrs["counters"] = dict(branch.attrs.get("counters", {}), points=len(lam))
+    _attach_stability(branch, stab, bif_rows)
     return branch
 
 
@@ -305,7 +356,8 @@ def _insert_bifurcations(system, lam, xs, stab, fold_idx, sopts):
 
 
 def _check_result(branch, raise_on_failure):
-    if raise_on_failure and branch.termination not in (Termination.REACHED_END.value, Termination.USER_STOP.value):
+    ok = (Termination.REACHED_END.value, Termination.LEFT_WINDOW.value, Termination.USER_STOP.value)
+    if raise_on_failure and branch.termination not in ok:
         raise ConvergenceError(branch.message, partial=branch)
     return branch
 
@@ -334,20 +386,51 @@ def trace(config, *, harmonics: int | None = None, omega_min: float | None = Non
     """
     if direction not in ("up", "down"):
         raise InputError("direction", direction, 'use "up" or "down"')
+    _check_option_types(options=(options, ContinuationOptions), stability_options=(stability_options, StabilityOptions))
+    if name is not None:
+        validate_name(name)
     cfg = load_config(config).with_overrides(harmonics=harmonics, omega_min=omega_min, omega_max=omega_max,
                                              **overrides)
     a = cfg.analysis
     system = build_system(cfg)
-    opts = options or ContinuationOptions()
+    opts = _continuation_options(options, a)
     lam0, lam1 = (a["omega_min"], a["omega_max"]) if direction == "up" else (a["omega_max"], a["omega_min"])
+    result = _start_and_continue(system, lam0, lam1, opts, should_stop)
+    if result.termination is Termination.LEFT_WINDOW:
+        # the curve turned back to where it started: the rest of the window lies on another piece of
+        # the response curve; trace it from the other end and keep both pieces in one branch
+        other = _start_and_continue(system, lam1, lam0, opts, should_stop)
+        if len(other.lam):
+            result = _join_pieces(result, other)
+    branch = _continuation_branch(system, cfg, result, name=name or "continuation", direction=direction, opts=opts,
+                                  stability=stability, stability_options=stability_options,
+                                  should_stop=should_stop)
+    return _check_result(branch, raise_on_failure)
+
+
+def _start_and_continue(system, lam0, lam1, opts, should_stop):
     result = None
     for x0 in system.candidate_starts(lam0):
-        result = continue_branch(system, x0, lam0, lam1, options=opts, should_stop=should_stop)
+        result = continue_branch(system, x0, lam0, lam1, options=opts, should_stop=should_stop, lam_name="Omega")
         if result.termination is not Termination.START_FAILED:
             break
-    branch = _continuation_branch(system, cfg, result, name=name or "continuation", direction=direction, opts=opts,
-                                  stability=stability, stability_options=stability_options)
-    return _check_result(branch, raise_on_failure)
+    return result
+
+
+def _join_pieces(first, second) -> ContinuationResult:
+    """Two disconnected pieces of one response curve; ``counters["pieces"]`` marks where the second starts."""
+    n = len(first.lam)
+    folds = list(first.folds) + [(i + n, f) for i, f in second.folds]
+    counters = dict(first.counters)
+    for k, v in second.counters.items():
+        if isinstance(v, (int, float)) and k != "last_ds":
+            counters[k] = counters.get(k, 0) + v
+    counters["piece_starts"] = [0, n]
+    counters["last_ds"] = second.counters.get("last_ds")
+    term = second.termination if second.termination is not Termination.LEFT_WINDOW else Termination.LEFT_WINDOW
+    msg = (f"two pieces: the first ({first.message}); the second, traced from the other end: {second.message}")
+    return ContinuationResult(np.concatenate([first.lam, second.lam]), np.concatenate([first.x, second.x]),
+                              np.concatenate([first.tangent, second.tangent]), folds, term, msg, counters)
 
 
 def resume(branch: Branch, *, options: ContinuationOptions | None = None, raise_on_failure: bool = True,
@@ -364,9 +447,25 @@ def resume(branch: Branch, *, options: ContinuationOptions | None = None, raise_
         return branch
     if len(branch) < 2:
         raise InputError("branch", branch.name, "needs at least two points to resume; rerun the trace")
-    cfg = config_from_text(branch.attrs.get("config", ""), source=f"branch {branch.name!r}")
+    try:
+        cfg = config_from_text(branch.attrs.get("config", ""), source=f"the stored config of branch {branch.name!r}")
+    except InputError as exc:
+        raise FileFormatError(f"branch {branch.name!r} config", "invalid", f"cannot resume: {exc}") from None
     system = build_system(cfg)
-    opts = options or ContinuationOptions(**{k: v for k, v in branch.attrs.get("options", {}).items()})
+    stored = branch.attrs.get("options", {})
+    if options is None:
+        try:
+            options = ContinuationOptions(**dict(stored))
+        except (TypeError, InputError) as exc:
+            raise FileFormatError(f"branch {branch.name!r} options", "invalid", f"cannot resume: {exc}") from None
+    opts = options
+    if branch.coefficients.shape[1] != np.size(system.coefficients(np.zeros(system.n_unknowns))) \
+            or not np.all(np.isfinite(branch.coefficients[-2:])):
+        raise FileFormatError(f"branch {branch.name!r} coefficients", f"shape {branch.coefficients.shape}",
+                              "do not fit its stored config (or are not finite); cannot resume")
+    if not np.all(np.isfinite(branch.omega[-2:])):
+        raise FileFormatError(f"branch {branch.name!r} omega", branch.omega[-2:].tolist(),
+                              "the last points are not finite; cannot resume")
     a = cfg.analysis
     direction = branch.attrs.get("direction", "up")
     lam_end = a["omega_max"] if direction == "up" else a["omega_min"]
@@ -376,14 +475,33 @@ def resume(branch: Branch, *, options: ContinuationOptions | None = None, raise_
     counters = branch.attrs.get("counters", {})
     result = continue_branch(system, x[1], float(lam[1]), lam_end, options=opts, should_stop=should_stop,
                              window=(a["omega_min"], a["omega_max"]), tangent_hint=hint,
-                             ds0=counters.get("last_ds"))
+                             ds0=counters.get("last_ds"), lam_name="Omega")
+    want_stability = bool(branch.attrs.get("stability", branch.stable is not None))
     new = _continuation_branch(system, cfg, result, name=branch.name, direction=direction, opts=opts,
-                               stability=branch.stable is not None)
-    merged = concatenate(branch, new)
+                               stability=False)
+    merged = concatenate(_without_stability(branch), new)
     for key in ("steps", "rejected", "linearize", "solves"):
         merged.attrs["counters"][key] = counters.get(key, 0) + result.counters.get(key, 0)
     merged.attrs["counters"]["points"] = len(merged)
+    if want_stability:
+        merged = add_stability(system, merged, None, opts, should_stop)
     return _check_result(merged, raise_on_failure)
+
+
+def _without_stability(branch: Branch) -> Branch:
+    """The branch minus its stability data and the inserted bifurcation points (kept: folds)."""
+    keep = np.ones(len(branch), dtype=bool)
+    for row in branch.bifurcations.rows():
+        if row["kind"] != "fold":
+            keep[int(row["index"])] = False
+    idx_map = np.cumsum(keep) - 1
+    arrays = {k: v[keep] for k, v in branch.arrays.items() if k not in ("stable", "multipliers")}
+    folds = branch.folds.columns
+    if len(folds.get("omega", [])):
+        folds["index"] = idx_map[folds["index"].astype(int)]
+    return Branch(name=branch.name, kind=branch.kind, omega=branch.omega[keep], coefficients=branch.coefficients[keep],
+                  arrays=arrays, folds=Table(**folds) if len(folds.get("omega", [])) else branch.folds,
+                  jumps=branch.jumps, attrs=dict(branch.attrs))
 
 
 def concatenate(first: Branch, second: Branch) -> Branch:

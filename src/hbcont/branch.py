@@ -15,6 +15,15 @@ POINT_ARRAYS = ("amplitude", "peak", "E_k", "P_in", "P_a", "P_fluid", "balance",
                 "stable", "multipliers", "newton_iterations", "param_value")
 
 
+def validate_name(name) -> str:
+    """A branch name must be a non-empty string without '/' not starting with '.' (an HDF5 group name)."""
+    from .errors import InputError
+
+    if not isinstance(name, str) or not name or "/" in name or name.startswith("."):
+        raise InputError("name", name, "use a non-empty branch name without '/' that does not start with '.'")
+    return name
+
+
 class Table:
     """Columns of equal length with attribute access (``folds.omega``)."""
 
@@ -128,21 +137,37 @@ class Branch:
     def success(self) -> bool:
         return self.attrs.get("termination") in ("reached-end", "event")
 
+    def piece_starts(self) -> list:
+        """Indices where the branch's disconnected pieces start ([0] for one connected curve)."""
+        return list(self.attrs.get("counters", {}).get("piece_starts", [0])) if isinstance(
+            self.attrs.get("counters"), dict) else [0]
+
+    def _links(self) -> np.ndarray:
+        """Boolean per consecutive pair: True when points i and i+1 are joined by the curve."""
+        link = np.ones(max(len(self) - 1, 0), dtype=bool)
+        for s in self.piece_starts()[1:]:
+            if 0 < s <= len(link):
+                link[s - 1] = False
+        return link
+
     def solution_count(self, omega: float) -> int:
         """How many points of the branch lie at ``omega`` (crossings of the vertical line)."""
         d = np.asarray(self.omega) - omega
-        return int(np.count_nonzero(np.sign(d[:-1]) * np.sign(d[1:]) < 0) + np.count_nonzero(d == 0))
+        cross = (np.sign(d[:-1]) * np.sign(d[1:]) < 0) & self._links()
+        return int(np.count_nonzero(cross) + np.count_nonzero(d == 0))
 
     def jump_regions(self) -> list:
         """Omega intervals in which the branch has several solutions.
 
-        Bounded by the located folds: between consecutive fold frequencies the
+        Bounded by the located folds (and the ends of the branch, when a fold
+        lies outside the window): between consecutive fold frequencies the
         solution count is constant; intervals with a count above one are
         merged when adjacent.
         """
-        if len(self.folds) < 2:
+        if len(self.folds) < 1 or len(self) < 2:
             return []
-        edges = np.unique(np.asarray(self.folds.omega, dtype=float))
+        w = np.asarray(self.omega, dtype=float)
+        edges = np.unique(np.concatenate([np.asarray(self.folds.omega, dtype=float), [w.min(), w.max()]]))
         regions = []
         for a, b in zip(edges[:-1], edges[1:]):
             if self.solution_count(0.5 * (a + b)) > 1:
@@ -166,12 +191,13 @@ class Branch:
         if self.stable is None or not len(self):
             return []
         st = np.asarray(self.stable, dtype=bool)
-        cuts = np.nonzero(st[1:] != st[:-1])[0] + 1
+        cuts = np.nonzero((st[1:] != st[:-1]) | ~self._links())[0] + 1
         edges = np.concatenate([[0], cuts, [len(st)]])
         w = np.asarray(self.omega)
         out = []
+        breaks = set(self.piece_starts()[1:])
         for a, b in zip(edges[:-1], edges[1:]):
-            lo = max(a - 1, 0) if a > 0 else 0
+            lo = a if (a == 0 or a in breaks) else a - 1
             out.append({"start": int(lo), "end": int(b - 1), "omega_start": float(w[lo]), "omega_end": float(w[b - 1]),
                         "stable": bool(st[a]), "points": int(b - a)})
         return out

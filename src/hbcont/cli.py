@@ -306,6 +306,8 @@ def cmd_plot(args, stop):
     matplotlib.use("Agg")
     _check_output(args.output, (".png", ".pdf", ".svg"))
     branches = load_all(args.file)
+    if not branches:
+        raise InputError("file", args.file, "holds no branches to plot")
     if args.branch:
         missing = [n for n in args.branch if n not in branches]
         if missing:
@@ -378,8 +380,14 @@ def main(argv=None) -> int:
         args = parser.parse_args(argv)
         if not args.command:
             raise _UsageError(f"give a command: one of {', '.join(COMMANDS)} (see `hbcont --help`)")
+        if getattr(args, "name", None) is not None:
+            from .branch import validate_name
+            validate_name(args.name)
         stop.install()
-        COMMANDS[args.command](args, stop)
+        import warnings
+        with warnings.catch_warnings():  # numerical trouble is reported through statuses, not numpy warnings
+            warnings.simplefilter("ignore", RuntimeWarning)
+            COMMANDS[args.command](args, stop)
         return EXIT_OK
     except (InputError, _UsageError) as exc:
         print(f"hbcont: error: {exc}", file=sys.stderr)

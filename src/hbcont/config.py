@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
-from .errors import InputError
+from .errors import InputError, as_int, as_real
 
 # --------------------------------------------------------------- validators
 
@@ -87,6 +87,8 @@ ANALYSIS_KEYS = {
     "sweep_step": _gt0("frequency step of naive sweeps", default=0.005),
     "method": Key(str, 'use "hbm" (harmonic balance) or "paper" (the closed-form first harmonic)',
                   lambda v: v in ("hbm", "paper"), "hbm"),
+    "max_steps": Key(int, "use an integer from 1 to 10^7 (continuation step budget)", lambda v: 1 <= v <= 10 ** 7),
+    "ds_max": _num("use a number in (0, 10] (largest relative continuation step)", lambda v: 0 < v <= 10),
 }
 SECTIONS = {
     "ship": {"ship": SHIP_KEYS, "equipment": EQUIPMENT_KEYS, "isolator": ISOLATOR_KEYS,
@@ -98,15 +100,9 @@ MODELS = tuple(SECTIONS)
 
 def _check_value(name: str, key: Key, value):
     if key.kind is float:
-        ok_type = isinstance(value, (int, float)) and not isinstance(value, bool)
-        if not ok_type:
-            raise InputError(name, value, f"expected a number; {key.allowed}")
-        value = float(value)
-        if not math.isfinite(value):
-            raise InputError(name, value, key.allowed)
+        value = as_real(name, value, key.allowed)
     elif key.kind is int:
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise InputError(name, value, f"expected an integer; {key.allowed}")
+        value = as_int(name, value, key.allowed)
     elif key.kind is str:
         if not isinstance(value, str):
             raise InputError(name, value, f"expected a string; {key.allowed}")
@@ -223,6 +219,8 @@ def load_config(source) -> Config:
         return source
     if isinstance(source, dict):
         return parse_config(source)
+    if not isinstance(source, (str, Path)):
+        raise InputError("config", type(source).__name__, "give a path to a TOML file, a dict of sections or a Config")
     path = Path(source)
     if not path.is_file():
         raise InputError("config", str(source), "no such file; give the path of a TOML config")

@@ -26,6 +26,31 @@ class InputError(ValueError):
         super().__init__(f"{field}: {value!r} is not allowed; {allowed}")
 
 
+def as_real(field: str, value, allowed: str) -> float:
+    """``value`` as a finite float (numpy scalars welcome, bools not), else :class:`InputError`."""
+    import numbers
+    import math
+
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise InputError(field, value, f"expected a number; {allowed}")
+    try:
+        v = float(value)
+    except (OverflowError, ValueError):
+        raise InputError(field, value, allowed) from None
+    if not math.isfinite(v):
+        raise InputError(field, value, allowed)
+    return v
+
+
+def as_int(field: str, value, allowed: str) -> int:
+    """``value`` as an int (numpy integers welcome, bools and floats not), else :class:`InputError`."""
+    import numbers
+
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise InputError(field, value, f"expected an integer; {allowed}")
+    return int(value)
+
+
 class FileFormatError(InputError):
     """An HDF5 file that is not an hbcont file, or has a wrong schema."""
 
@@ -42,6 +67,7 @@ class Termination(enum.Enum):
     """Why a branch computation (sweep, continuation, ...) stopped."""
 
     REACHED_END = "reached-end"
+    LEFT_WINDOW = "left-window"
     MAX_STEPS = "max-steps"
     DS_BELOW_MIN = "ds-below-min"
     START_FAILED = "start-failed"
@@ -51,7 +77,7 @@ class Termination(enum.Enum):
 
     @property
     def success(self) -> bool:
-        return self in (Termination.REACHED_END, Termination.EVENT)
+        return self in (Termination.REACHED_END, Termination.LEFT_WINDOW, Termination.EVENT)
 
     @property
     def advice(self) -> str:
@@ -60,10 +86,14 @@ class Termination(enum.Enum):
 
 _ADVICE = {
     Termination.REACHED_END: "the end of the parameter range was reached",
-    Termination.MAX_STEPS: "the step budget ran out; increase max_steps or ds_max",
+    Termination.LEFT_WINDOW: (
+        "the branch turned back and left the window on the side it started from; the rest of the "
+        "window lies on another piece of the curve: trace from the other end (--direction) or widen the window"
+    ),
+    Termination.MAX_STEPS: "the step budget ran out; increase analysis.max_steps or analysis.ds_max",
     Termination.DS_BELOW_MIN: (
-        "the step size fell below ds_min; decrease ds_min, loosen the Newton tolerance, "
-        "or raise the harmonic count / time samples if the residual is noisy"
+        "the step size fell below ds_min; decrease ContinuationOptions.ds_min, loosen the corrector "
+        "tolerance (xtol), or raise the harmonic count if the residual is noisy"
     ),
     Termination.START_FAILED: (
         "Newton did not converge at the first point; give a better initial guess "

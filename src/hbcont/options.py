@@ -10,7 +10,7 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
-from .errors import InputError
+from .errors import InputError, as_int, as_real
 
 
 def _check(name: str, value, ok: bool, allowed: str):
@@ -19,12 +19,15 @@ def _check(name: str, value, ok: bool, allowed: str):
 
 
 def _positive(name, value):
-    _check(name, value, isinstance(value, (int, float)) and value > 0, "use a number > 0")
+    _check(name, value, as_real(name, value, "use a finite number > 0") > 0, "use a finite number > 0")
 
 
 def _count(name, value, minimum):
-    _check(name, value, isinstance(value, int) and not isinstance(value, bool) and value >= minimum,
-           f"use an integer >= {minimum}")
+    _check(name, value, as_int(name, value, f"use an integer >= {minimum}") >= minimum, f"use an integer >= {minimum}")
+
+
+def _flag(name, value):
+    _check(name, value, isinstance(value, bool), "use True or False")
 
 
 class _Options:
@@ -192,6 +195,7 @@ class ContinuationOptions(_Options):
         _check("continuation.step_growth", self.step_growth, self.step_growth >= 1.0, "use a factor >= 1")
         _check("continuation.step_shrink", self.step_shrink, 0.0 < self.step_shrink < 1.0, "use 0 < factor < 1")
         _check("continuation.max_angle", self.max_angle, self.max_angle < 90.0, "use an angle below 90 degrees")
+        _flag("continuation.detect_folds", self.detect_folds)
 
 
 @dataclass(frozen=True)
@@ -204,7 +208,13 @@ class StabilityOptions(_Options):
         Harmonics of the Hill matrix; None (default) uses the H of the
         solution, for which the Hill matrix at s = 0 is the harmonic-balance
         Jacobian of the full system, so stability changes at folds coincide
-        with the located folds exactly.
+        with the located folds exactly — unless that exceeds ``max_size``.
+    max_size : int
+        Largest Hill matrix, n (2 H_s + 1) <= max_size for n states (default 96):
+        H_s is reduced for systems with many states (the paper's ship with 3
+        elastic modes has n = 12, so H_s <= 3), because the eigen-solve costs
+        O(size^3) at every point.  Label changes then sit within a few points of
+        the located folds and are attributed to them.
     sorting : {"imaginary", "symmetry"}
         How the physical Floquet exponents are picked from the Hill spectrum,
         one copy per exponent: by the smallest |Im s| (default), or by the
@@ -219,11 +229,13 @@ class StabilityOptions(_Options):
     """
 
     harmonics: int | None = None
+    max_size: int = 96
     sorting: str = "imaginary"
     tol: float = 1e-7
     locate_tol: float = 1e-10
 
     def __post_init__(self):
+        _count("stability.max_size", self.max_size, 2)
         if self.harmonics is not None:
             _count("stability.harmonics", self.harmonics, 1)
         _check("stability.sorting", self.sorting, self.sorting in ("imaginary", "symmetry"),

@@ -36,7 +36,8 @@ FOLD_S = 2.0 / (3.0 * np.sqrt(3.0))
 
 def test_circle_passes_fold_and_returns():
     res = continue_branch(Circle(), np.array([-0.8]), 0.6, 1.5, options=PLAIN, window=(0.0, 1.5))
-    assert res.termination is Termination.REACHED_END
+    assert res.termination is Termination.LEFT_WINDOW   # it came back to the start side
+    assert "left the window" in res.message
     assert len(res.folds) == 1
     _, fold = res.folds[0]
     assert fold.status == "located"
@@ -52,7 +53,7 @@ def test_parabola_fold_located_to_1e10():
     assert len(res.folds) == 1
     _, fold = res.folds[0]
     assert abs(fold.lam) < 1e-10
-    assert res.termination is Termination.REACHED_END
+    assert res.termination is Termination.LEFT_WINDOW
     assert abs(res.lam[-1] - 1.0) < 1e-14 and abs(res.x[-1, 0] - 1.0) < 1e-10
 
 

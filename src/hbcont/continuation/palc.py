@@ -119,7 +119,10 @@ class PALCStepper:
         rhs = np.zeros(n + 1)
         rhs[n] = 1.0
         self.counters["solves"] += 1
-        t = np.linalg.solve(A, rhs)
+        try:
+            t = np.linalg.solve(A, rhs)
+        except np.linalg.LinAlgError:
+            raise StepFailure("the tangent system is singular (a branch point or an isolated solution)") from None
         t /= self.norm(t)
         if np.dot(self._weights(n) * t, c) < 0:
             t = -t
@@ -186,7 +189,10 @@ class PALCStepper:
             A[:n, n] = Jl
             if last is not None and (last <= o.xtol or rmax <= o.ftol
                                      or (prev is not None and last * last <= 0.1 * o.xtol * prev)):
-                t_new = self._tangent(Jx, Jl, self.t)
+                try:
+                    t_new = self._tangent(Jx, Jl, self.t)
+                except StepFailure as exc:
+                    return False, str(exc)
                 cosang = float(np.dot(w * t_new, self.t)) / self.norm(self.t)
                 if cosang < np.cos(np.radians(o.max_angle)):
                     return False, f"tangent turned by {np.degrees(np.arccos(min(1.0, cosang))):.1f} deg"
@@ -222,7 +228,8 @@ def _solve_at(system, x0, lam, opts: ContinuationOptions):
 
 
 def continue_branch(system, x0, lam0: float, lam_end: float, *, options: ContinuationOptions = ContinuationOptions(),
-                    should_stop=None, window=None, tangent_hint=None, ds0=None, on_step=None) -> ContinuationResult:
+                    should_stop=None, window=None, tangent_hint=None, ds0=None, on_step=None,
+                    lam_name: str = "lam") -> ContinuationResult:
     """Follow the branch through ``(x0, lam0)`` until lam leaves the window.
 
     The window is ``[lam0, lam_end]`` (or ``window=(lo, hi)``).  Folds (sign
@@ -230,7 +237,7 @@ def continue_branch(system, x0, lam0: float, lam_end: float, *, options: Continu
     the point list, so that segments split exactly there.  The last point is
     corrected onto the window edge exactly.  ``tangent_hint`` and ``ds0``
     restart a stored branch exactly where it stopped (resume).  ``on_step(stepper)``
-    is called after every accepted step.
+    is called after every accepted step; ``lam_name`` names the parameter in messages.
     """
     lo, hi = window if window is not None else (min(lam0, lam_end), max(lam0, lam_end))
     direction = 1.0 if lam_end >= lam0 else -1.0
@@ -239,17 +246,19 @@ def continue_branch(system, x0, lam0: float, lam_end: float, *, options: Continu
                          ds0=ds0)
     except StepFailure as exc:
         return ContinuationResult(np.zeros(0), np.zeros((0, np.size(x0))), np.zeros((0, np.size(x0) + 1)), [],
-                                  Termination.START_FAILED, f"{exc}; {Termination.START_FAILED.advice}", {})
+                                  Termination.START_FAILED,
+                                  f"{exc}; {Termination.START_FAILED.advice}".replace("lam =", f"{lam_name} ="), {})
     lams, xs, ts, folds = [st.lam], [st.x], [st.t], []
     term, msg = Termination.MAX_STEPS, ""
     for _ in range(options.max_steps):
         if should_stop is not None and should_stop():
-            term, msg = Termination.USER_STOP, f"stopped by the user at lam = {st.lam:.10g}"
+            term, msg = Termination.USER_STOP, f"stopped by the user at {lam_name} = {st.lam:.10g}"
             break
         try:
             st.step()
         except StepFailure as exc:
-            term, msg = Termination.DS_BELOW_MIN, f"{exc}; {Termination.DS_BELOW_MIN.advice}"
+            term, msg = Termination.DS_BELOW_MIN, f"{exc}; {Termination.DS_BELOW_MIN.advice}".replace(
+                "lam =", f"{lam_name} =")
             break
         if on_step is not None:
             on_step(st)
@@ -270,15 +279,17 @@ def continue_branch(system, x0, lam0: float, lam_end: float, *, options: Continu
                 lams.append(edge)
                 xs.append(end.x)
                 ts.append(st.t)
-            where = "the end" if edge == (hi if direction > 0 else lo) else "the start side"
-            term = Termination.REACHED_END
-            msg = f"reached {where} of the window at lam = {edge:.10g}"
+            if edge == (hi if direction > 0 else lo):
+                term, msg = Termination.REACHED_END, f"reached the end of the window at {lam_name} = {edge:.10g}"
+            else:
+                term = Termination.LEFT_WINDOW
+                msg = f"left the window at {lam_name} = {edge:.10g}, the side it started from; {term.advice}"
             break
         lams.append(st.lam)
         xs.append(st.x)
         ts.append(st.t)
     else:
-        msg = f"used all {options.max_steps} steps at lam = {st.lam:.10g}; {Termination.MAX_STEPS.advice}"
+        msg = f"used all {options.max_steps} steps at {lam_name} = {st.lam:.10g}; {Termination.MAX_STEPS.advice}"
     counters = dict(st.counters)
     counters["points"] = len(lams)
     counters["last_ds"] = st.ds

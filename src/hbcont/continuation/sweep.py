@@ -79,7 +79,8 @@ def natural_sweep(system, lam_start: float, lam_end: float, *, options: SweepOpt
                 term = Termination.START_FAILED if i == 0 else Termination.NEWTON_FAILED
                 msg = (f"Newton failed at Omega = {lam:.6g} from the previous point ({res.message}) "
                        f"and from the linear start ({fresh.message}); {term.advice}")
-                return SweepResult(np.array(lams), np.array(xs).reshape(len(xs), -1), np.array(nits, int),
+                width = np.size(x_prev)
+                return SweepResult(np.array(lams), np.array(xs).reshape(len(xs), width), np.array(nits, int),
                                    jumps, term, msg, failed)
             res = fresh
             cause = "newton-failure" if i > 0 else None

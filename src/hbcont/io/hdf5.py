@@ -39,9 +39,7 @@ def _as_dict(branches) -> dict:
     return out
 
 
-def _validate_name(name: str):
-    if not name or "/" in name or name.startswith("."):
-        raise InputError("name", name, "use a non-empty branch name without '/' that does not start with '.'")
+from ..branch import validate_name as _validate_name  # noqa: E402  (kept under its old name)
 
 
 def save(branches, path, *, config_text: str | None = None, append: bool = False) -> Path:
@@ -62,6 +60,8 @@ def save(branches, path, *, config_text: str | None = None, append: bool = False
     for name in items:
         _validate_name(name)
     path = Path(path)
+    if path.is_dir():
+        raise InputError("path", str(path), "is a directory; give a file name such as out.h5")
     if path.parent and not path.parent.exists():
         path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
@@ -159,9 +159,14 @@ def _check_file(path: Path) -> h5py.File:
         version = f.attrs.get("schema_version")
         if version is None or "branches" not in f:
             raise FileFormatError("file", str(path), "not an hbcont file (no schema_version attribute or /branches group)")
-        if int(version) > SCHEMA_VERSION:
+        if not isinstance(f["branches"], h5py.Group):
+            raise FileFormatError("/branches", "a dataset", "must be a group holding one group per branch")
+        if np.ndim(version) != 0 or not np.issubdtype(np.asarray(version).dtype, np.integer):
+            raise FileFormatError("schema_version", version, f"must be an integer from 1 to {SCHEMA_VERSION}")
+        if not 1 <= int(version) <= SCHEMA_VERSION:
             raise FileFormatError("schema_version", int(version),
-                                  f"this hbcont ({__version__}) reads schema versions <= {SCHEMA_VERSION}; upgrade hbcont")
+                                  f"this hbcont ({__version__}) reads schema versions 1..{SCHEMA_VERSION}; "
+                                  f"upgrade hbcont for newer files")
     return path
 
 
@@ -170,9 +175,14 @@ def read_branch(g: h5py.Group, where: str = "") -> Branch:
     for ds in ("omega", "coefficients"):
         if ds not in g:
             raise FileFormatError(f"{where}/{ds}", "missing", "every branch needs omega and coefficients datasets")
+    for ds in ("omega", "coefficients"):
+        if not isinstance(g[ds], h5py.Dataset) or not np.issubdtype(g[ds].dtype, np.number):
+            raise FileFormatError(f"{where}/{ds}", "not numeric", "must be a numeric dataset")
     omega = g["omega"][()]
     coeffs = g["coefficients"][()]
-    if omega.ndim != 1 or coeffs.ndim != 2 or coeffs.shape[0] != omega.shape[0]:
+    if omega.ndim != 1:
+        raise FileFormatError(f"{where}/omega", f"shape {omega.shape}", "expected a 1-D array (n,)")
+    if coeffs.ndim != 2 or coeffs.shape[0] != omega.shape[0]:
         raise FileFormatError(f"{where}/coefficients", f"shape {coeffs.shape}",
                               f"expected (n, m) with n = len(omega) = {omega.shape[0]}")
     arrays = {}
@@ -189,7 +199,13 @@ def read_branch(g: h5py.Group, where: str = "") -> Branch:
             continue
         attrs[k] = v.item() if hasattr(v, "item") else v
     if "json_attrs" in g.attrs:
-        attrs.update(json.loads(g.attrs["json_attrs"]))
+        try:
+            extra = json.loads(g.attrs["json_attrs"])
+        except (TypeError, ValueError):
+            raise FileFormatError(f"{where}.json_attrs", "not JSON", "must be a JSON object of attributes") from None
+        if not isinstance(extra, dict):
+            raise FileFormatError(f"{where}.json_attrs", type(extra).__name__, "must be a JSON object of attributes")
+        attrs.update(extra)
     tables = {}
     for t in _TABLES:
         if t in g:
@@ -200,6 +216,9 @@ def read_branch(g: h5py.Group, where: str = "") -> Branch:
                     arr = np.array([s.decode() if isinstance(s, bytes) else s for s in arr], dtype=object)
                 cols[col] = arr
             if cols:
+                if len({len(np.atleast_1d(v)) for v in cols.values()}) > 1:
+                    raise FileFormatError(f"{where}/{t}", {c: len(v) for c, v in cols.items()},
+                                          "all columns of a table must have the same length")
                 tables[t] = Table(**cols)
     name = g.attrs.get("name", Path(g.name).name)
     return Branch(name=str(name), kind=str(g.attrs.get("kind", "")), omega=omega, coefficients=coeffs,

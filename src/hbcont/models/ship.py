@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InputError, as_int, as_real
 from .beam import FreeFreeBeamModes
 
 
@@ -42,13 +42,11 @@ def _require(name, value, ok, allowed):
 
 
 def _positive(name, value):
-    _require(name, value, isinstance(value, (int, float)) and not isinstance(value, bool)
-             and np.isfinite(value) and value > 0, "use a finite number > 0")
+    _require(name, value, as_real(name, value, "use a finite number > 0") > 0, "use a finite number > 0")
 
 
 def _nonnegative(name, value):
-    _require(name, value, isinstance(value, (int, float)) and not isinstance(value, bool)
-             and np.isfinite(value) and value >= 0, "use a finite number >= 0")
+    _require(name, value, as_real(name, value, "use a finite number >= 0") >= 0, "use a finite number >= 0")
 
 
 @dataclass(frozen=True)
@@ -71,9 +69,8 @@ class ShipParameters:
             _positive(f"ship.{name}", getattr(self, name))
         _nonnegative("ship.added_mass", self.added_mass)
         _nonnegative("ship.fluid_damping", self.fluid_damping)
-        m = self.elastic_modes
-        _require("ship.elastic_modes", m, isinstance(m, int) and not isinstance(m, bool) and 0 <= m <= 2000,
-                 "use an integer from 0 (rigid ship) to 2000")
+        m = as_int("ship.elastic_modes", self.elastic_modes, "use an integer from 0 (rigid ship) to 2000")
+        _require("ship.elastic_modes", m, 0 <= m <= 2000, "use an integer from 0 (rigid ship) to 2000")
 
 
 @dataclass(frozen=True)
@@ -85,9 +82,8 @@ class EquipmentParameters:
 
     def __post_init__(self):
         _positive("equipment.mass", self.mass)
-        x = self.position
-        _require("equipment.position", x, isinstance(x, (int, float)) and not isinstance(x, bool)
-                 and 0.0 <= x <= 1.0, "use a fraction of the ship length in [0, 1]")
+        x = as_real("equipment.position", self.position, "use a fraction of the ship length in [0, 1]")
+        _require("equipment.position", x, 0.0 <= x <= 1.0, "use a fraction of the ship length in [0, 1]")
 
 
 @dataclass(frozen=True)
@@ -106,9 +102,8 @@ class IsolatorParameters:
         _positive("isolator.stiffness", self.stiffness)
         _nonnegative("isolator.damping", self.damping)
         for name in ("p", "q"):
-            v = getattr(self, name)
-            _require(f"isolator.{name}", v, isinstance(v, (int, float)) and not isinstance(v, bool)
-                     and 0.0 < v <= 10.0, "use an exponent with 0 < value <= 10")
+            v = as_real(f"isolator.{name}", getattr(self, name), "use an exponent with 0 < value <= 10")
+            _require(f"isolator.{name}", v, 0.0 < v <= 10.0, "use an exponent with 0 < value <= 10")
 
 
 @dataclass(frozen=True)

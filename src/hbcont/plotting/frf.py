@@ -50,15 +50,25 @@ def values_at_folds(branch, quantity, db):
 
 
 def _segments(branch):
-    """(start, stop, stable) index ranges: by stability, else split at folds."""
-    n = len(branch)
+    """(start, stop, stable) index ranges: by stability, else split at folds; never across pieces."""
+    out = []
+    starts = sorted(set(branch.piece_starts()) | {0}) + [len(branch)]
+    for a, b in zip(starts[:-1], starts[1:]):
+        out.extend((a + s, a + e, st) for s, e, st in _piece_segments(branch, a, b))
+    return out
+
+
+def _piece_segments(branch, lo, hi):
+    """Segments of points lo..hi-1 of one connected piece, indices relative to lo."""
+    n = hi - lo
     if branch.stable is not None:
-        st = np.asarray(branch.stable, dtype=bool)
+        st = np.asarray(branch.stable, dtype=bool)[lo:hi]
         cuts = np.nonzero(st[1:] != st[:-1])[0] + 1
         edges = np.concatenate([[0], cuts, [n]])
         # overlap by one point so the line is continuous
         return [(max(a - 1, 0), b, bool(st[a])) for a, b in zip(edges[:-1], edges[1:])]
     idx = np.sort(np.asarray(branch.folds.index, dtype=int)) if len(branch.folds) else np.array([], int)
+    idx = idx[(idx > lo) & (idx < hi)] - lo
     edges = np.concatenate([[0], idx, [n]])
     return [(max(a - 1, 0), b, i % 2 == 0) for i, (a, b) in enumerate(zip(edges[:-1], edges[1:]))]
 

@@ -32,9 +32,21 @@ class StabilityResult:
     bifurcations: list = field(default_factory=list)   # dicts: index, lam, x, kind, status, precision
 
 
-def point_multipliers(system, x, lam, options: StabilityOptions):
+def hill_harmonics(system, options: StabilityOptions, n_states: int) -> int:
+    """H_s of the Hill matrix: the requested (or the solution's) H, capped by ``options.max_size``."""
     H = system.harmonics if options.harmonics is None else options.harmonics
-    return floquet_multipliers(system.variational_system(x, lam, 2 * H), H, options.sorting)
+    cap = max(1, (options.max_size // max(n_states, 1) - 1) // 2)
+    return int(min(H, cap))
+
+
+def point_multipliers(system, x, lam, options: StabilityOptions):
+    if not isinstance(options, StabilityOptions):
+        from ..errors import InputError
+        raise InputError("stability_options", type(options).__name__, "pass a hbcont.options.StabilityOptions")
+    H = system.harmonics if options.harmonics is None else options.harmonics
+    psys = system.variational_system(x, lam, 2 * H)
+    Hs = hill_harmonics(system, options, psys.n)
+    return floquet_multipliers(psys, Hs, options.sorting)
 
 
 def _n_unstable(mu, tol):
@@ -119,10 +131,26 @@ def _locate(system, ya, yb, kind, options, copts):
 
 
 def branch_stability(system, lam, xs, fold_indices=(), options: StabilityOptions = StabilityOptions(),
-                     continuation_options: ContinuationOptions = ContinuationOptions()) -> StabilityResult:
-    """Multipliers, labels and located bifurcations for the points of a branch."""
+                     continuation_options: ContinuationOptions = ContinuationOptions(),
+                     should_stop=None, fold_reach: int = 3, breaks=()) -> StabilityResult | None:
+    """Multipliers, labels and located bifurcations for the points of a branch.
+
+    Returns None when ``should_stop()`` becomes true (polled at every point).
+    ``breaks`` lists indices where a new, disconnected piece of the curve starts.
+    Every located fold is a ``"fold"`` bifurcation, and a label change within
+    ``fold_reach`` points of a located fold is attributed to that fold (with a
+    reduced Hill truncation the multiplier crossing +1 can sit a point or two
+    away from the exact harmonic-balance fold; at the fold itself the
+    multiplier is 1 and the label is taken from the unstable side).  A
+    period-doubling or Neimark–Sacker point closer than that to a fold is
+    therefore not reported separately.
+    """
     lam = np.asarray(lam, dtype=float)
-    mus = [point_multipliers(system, x, w, options) for x, w in zip(xs, lam)]
+    mus = []
+    for x, w in zip(xs, lam):
+        if should_stop is not None and should_stop():
+            return None
+        mus.append(point_multipliers(system, x, w, options))
     k = max((m.size for m in mus), default=0)
     M = np.full((len(mus), k), np.nan, dtype=complex)
     for i, m in enumerate(mus):
@@ -133,14 +161,15 @@ def branch_stability(system, lam, xs, fold_indices=(), options: StabilityOptions
         if 0 < i < len(nun) - 1:
             nun[i] = max(nun[i - 1], nun[i + 1])
     stable = nun == 0
-    bifs = []
+    bifs = [{"index": j, "lam": float(lam[j]), "x": np.asarray(xs[j]), "kind": "fold", "status": "located",
+             "precision": 0.0} for j in sorted(folds)]
+    breaks = set(int(b) for b in breaks)
     for i in np.nonzero(nun[1:] != nun[:-1])[0]:
         i = int(i)
-        if i in folds or i + 1 in folds:
-            j = i if i in folds else i + 1
-            bifs.append({"index": j, "lam": float(lam[j]), "x": np.asarray(xs[j]), "kind": "fold",
-                         "status": "located", "precision": 0.0})
-            continue
+        if i + 1 in breaks:
+            continue  # points i and i+1 lie on different pieces of the curve
+        if any(min(abs(j - i), abs(j - i - 1)) <= fold_reach for j in folds):
+            continue  # the located fold (its record is already in the list)
         kind = _crossing_kind(mus[i], mus[i + 1], options.tol)
         ya = np.append(xs[i], lam[i])
         yb = np.append(xs[i + 1], lam[i + 1])

@@ -1,0 +1,647 @@
+"""Floquet multipliers by shooting: the exact periodic orbit and its monodromy matrix.
+
+A harmonic-balance solution x at frequency Omega is an approximation of a
+periodic orbit of the time-domain equations s' = F(s, T)
+(:mod:`hbcont.timedomain.equations`; period P = 2 pi / Omega).  Shooting
+refines it to the exact orbit: with the period map Phi_P (the flow over one
+period from T = 0), Newton on
+
+    r(s0) = Phi_P(s0) - s0 = 0,     dr/ds0 = M(s0) - I,
+
+started from the harmonic-balance state s0 = :func:`hbcont.timedomain.state_from_hb`,
+where M = dPhi_P/ds0 is the monodromy matrix.  The system is forced (not
+autonomous), so the period is fixed and no phase condition is needed; M - I
+is singular only where a multiplier equals +1 (folds, branch points), and
+Newton slows down near them.  The eigenvalues of M at the converged orbit
+are the Floquet multipliers (Seydel 2010, ch. 7; Nayfeh & Balachandran 1995,
+sec. 3.2): the orbit is asymptotically stable when all |mu| < 1.
+
+**Monodromy.** Where the vector field is C^1 (power-law exponents p, q >= 1,
+:attr:`ShipODE.has_jacobian`) M comes from the variational equations
+Phi' = J(s(T)) Phi, Phi(0) = I, integrated alongside the state
+(n + n^2 equations, one solve_ivp run per Newton iteration).  For q = 2 the
+Jacobian is continuous but not differentiable where Delta = 0; no saltation
+term arises (the flow is C^1), and the integration is restarted at those
+crossings (:func:`hbcont.timedomain.steady_state.integrate`) so that every
+Runge–Kutta step lies inside one smooth piece.
+
+For p < 1 or q < 1 the law u|u|^(e-1) has an infinite slope at u = 0 and
+the variational equations have an (integrable) singular coefficient there,
+which no Runge–Kutta step can evaluate; M is then built column by column
+from finite differences of the flow,
+
+    M e_j = (Phi_P(s0 + h e_j) - Phi_P(s0 - h e_j)) / (2 h),   h = fd_step * |s0|_inf
+
+(``fd_scheme="central"``, 2n + 1 integrations; ``"forward"``: n + 1).  The
+truncation error is O(h^2) (central) and the integration error contributes
+about rtol |Phi| / h, because each perturbed run has its own step sequence:
+with the defaults (rtol = 1e-11, fd_step = 1e-5) both are near 1e-6 of |M|.
+``monodromy="finite-difference"`` forces this route for any exponent (a
+cross-check of the variational route).
+
+**Error estimate of the harmonic balance.** The exact orbit is sampled at
+``samples`` equidistant times of one period; its Fourier coefficients of the
+analysed coordinates (Delta for the ship, the element coordinates for an
+MDOF model), in the ordering of the harmonic-balance vector, minus the HB
+coefficients give ``hb_error`` (max abs) and ``hb_error_relative``
+(divided by the largest |HB coefficient|).
+
+Invalid input raises :class:`hbcont.errors.InputError`; a numerical failure
+(Newton not converged, integration failure, singular M - I) is reported in
+``ShootingResult.status`` with a message that says what to change.
+
+References: Seydel, R. (2010) Practical Bifurcation and Stability Analysis,
+3rd ed., Springer, ch. 7; Nayfeh, A. H. & Balachandran, B. (1995) Applied
+Nonlinear Dynamics, Wiley, sec. 3.2 and 7.1.
+"""
+from __future__ import annotations
+
+import enum
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.optimize import linear_sum_assignment
+
+from ..errors import ConvergenceError, InputError
+from ..hb.mdof_residual import MDOFHarmonicBalance
+from ..hb.ship_residual import ShipHarmonicBalance
+from ..models.mdof import MDOFModel
+from ..models.ship import ShipModel
+from ..options import StabilityOptions, _Options
+from ..timedomain.equations import as_ode, fourier_coefficients
+from ..timedomain.steady_state import IMPLICIT, METHODS, frequency_field, integrate, ivp_settings
+
+MONODROMY = ("auto", "variational", "finite-difference")
+FD_SCHEMES = ("central", "forward")
+#: Newton gives up (status ``diverged``) when the residual exceeds its start value by this factor
+DIVERGENCE_FACTOR = 1e3
+#: M - I counts as singular above this condition number (a multiplier at +1 to rounding)
+SINGULAR_COND = 1.0 / np.finfo(float).eps
+#: bound on the integrator restarts at zero crossings within one period
+MAX_SEGMENTS = 1000
+
+
+def _check(name, value, ok, allowed):
+    if not ok:
+        raise InputError(name, value, allowed)
+
+
+def _is_real(value) -> bool:
+    return isinstance(value, (int, float, np.floating, np.integer)) and not isinstance(value, bool) \
+        and bool(np.isfinite(value))
+
+
+def _positive(name, value):
+    _check(name, value, _is_real(value) and value > 0, "use a finite number > 0")
+
+
+def _count(name, value, minimum):
+    _check(name, value, isinstance(value, (int, np.integer)) and not isinstance(value, bool) and value >= minimum,
+           f"use an integer >= {minimum}")
+
+
+@dataclass(frozen=True)
+class ShootingOptions(_Options):
+    """Settings of :func:`shooting`.
+
+    Attributes
+    ----------
+    method : str
+        solve_ivp method (default ``"DOP853"``, 8th order: the period map needs
+        about 10 correct digits).  Implicit methods get the block-diagonal
+        Jacobian diag(J, J x I) of the augmented system (exact for the state
+        part, the second-derivative coupling omitted).
+    rtol, atol : float
+        Integrator tolerances (defaults 1e-11, 1e-13), for the state and the
+        variational part alike.
+    max_step : float
+        Largest integrator step in T (default inf).
+    tol : float
+        Newton is converged when ``|Phi_P(s0) - s0|_inf <= tol * |s0|_inf``
+        (default 1e-9; the residual floor is about rtol times the growth of
+        errors over one period).
+    max_iter : int
+        Newton iterations, i.e. period maps with monodromy, before status
+        ``max-iterations`` (default 12; 2–4 are usual from an H >= 3 start).
+    monodromy : {"auto", "variational", "finite-difference"}
+        "auto" (default): variational equations where the vector field has a
+        continuous Jacobian (p, q >= 1), finite differences otherwise.
+    fd_step : float
+        Finite-difference step relative to ``|s0|_inf`` (default 1e-5; see the
+        module docstring for the error balance).
+    fd_scheme : {"central", "forward"}
+        Central (default, error O(h^2), 2n + 1 runs) or forward (O(h), n + 1 runs).
+    samples : int
+        Equidistant samples of the exact orbit for its Fourier coefficients
+        (default 512).
+    split_at_kinks : bool
+        Restart the integrator at the zero crossings of the non-smooth
+        arguments (default True; see :func:`hbcont.timedomain.steady_state.integrate`).
+    """
+
+    method: str = "DOP853"
+    rtol: float = 1e-11
+    atol: float = 1e-13
+    max_step: float = float("inf")
+    tol: float = 1e-9
+    max_iter: int = 12
+    monodromy: str = "auto"
+    fd_step: float = 1e-5
+    fd_scheme: str = "central"
+    samples: int = 512
+    split_at_kinks: bool = True
+
+    def __post_init__(self):
+        _check("shooting.method", self.method, self.method in METHODS, f"use one of {list(METHODS)}")
+        for name in ("rtol", "atol", "tol", "fd_step"):
+            _positive(f"shooting.{name}", getattr(self, name))
+        _check("shooting.max_step", self.max_step,
+               isinstance(self.max_step, (int, float)) and not isinstance(self.max_step, bool) and self.max_step > 0,
+               "use a number > 0 (inf for no limit)")
+        _count("shooting.max_iter", self.max_iter, 1)
+        _count("shooting.samples", self.samples, 3)
+        _check("shooting.monodromy", self.monodromy, self.monodromy in MONODROMY, f"use one of {list(MONODROMY)}")
+        _check("shooting.fd_scheme", self.fd_scheme, self.fd_scheme in FD_SCHEMES, f"use one of {list(FD_SCHEMES)}")
+        _check("shooting.split_at_kinks", self.split_at_kinks, isinstance(self.split_at_kinks, bool),
+               "use True or False")
+        _check("shooting.fd_step", self.fd_step, self.fd_step < 1.0, "use a relative step < 1")
+
+
+class ShootingStatus(enum.Enum):
+    """Outcome of :func:`shooting`."""
+
+    CONVERGED = "converged"
+    MAX_ITER = "max-iterations"
+    SINGULAR = "singular"
+    DIVERGED = "diverged"
+    INTEGRATION_FAILED = "integration-failed"
+
+    @property
+    def success(self) -> bool:
+        return self is ShootingStatus.CONVERGED
+
+    @property
+    def advice(self) -> str:
+        return _ADVICE[self]
+
+
+_ADVICE = {
+    ShootingStatus.CONVERGED: "the period map returns to the initial state",
+    ShootingStatus.MAX_ITER: (
+        "increase max_iter, start from a harmonic-balance solution with more harmonics, or loosen tol "
+        "(a residual that stalls above tol means integration noise: tighten rtol/atol); near a fold "
+        "M - I is nearly singular and Newton slows down"
+    ),
+    ShootingStatus.SINGULAR: (
+        "M - I is singular: a multiplier equals +1 (the point is a fold or branch point); move away "
+        "from it along the branch"
+    ),
+    ShootingStatus.DIVERGED: (
+        "the Newton iterates left the basin (non-finite or growing residual); start from a better "
+        "harmonic-balance solution (more harmonics) or from a point farther from a fold"
+    ),
+    ShootingStatus.INTEGRATION_FAILED: "tighten rtol/atol, set max_step, or use method='Radau'",
+}
+
+
+@dataclass
+class ShootingResult:
+    """An exact periodic orbit, its monodromy matrix and its distance to the HB solution.
+
+    Attributes
+    ----------
+    status : ShootingStatus
+    message : str
+    omega, period : float
+        Forcing frequency Omega and P = 2 pi / Omega.
+    initial_state : (n,) array
+        State of the exact orbit at T = 0 (the last Newton iterate).
+    hb_state : (n,) array
+        The harmonic-balance start state (:func:`~hbcont.timedomain.state_from_hb`).
+    coefficients : (m (2H+1),) array
+        Real Fourier coefficients of the exact orbit's analysed coordinates
+        (Delta for the ship), ordered like the harmonic-balance vector.
+    hb_coefficients : (m (2H+1),) array
+        The harmonic-balance coefficients in the same ordering.
+    hb_error, hb_error_relative : float
+        ``max |coefficients - hb_coefficients|`` and that divided by
+        ``max |hb_coefficients|``.
+    state_error : float
+        ``|initial_state - hb_state|_inf / |initial_state|_inf``.
+    monodromy : (n, n) array
+        M at ``initial_state`` (state ordering of the ODE class).
+    multipliers : (n,) complex array
+        Eigenvalues of M, largest modulus first.
+    monodromy_method : str
+        ``"variational"`` or ``"finite-difference"``.
+    iterations : int
+        Period maps with monodromy evaluated (Newton iterations).
+    residuals : (iterations,) array
+        ``|Phi_P(s0) - s0|_inf / |s0|_inf`` at each iterate.
+    nfev : int
+        Vector-field evaluations (augmented system counted once per call).
+    runtime : float
+        Wall-clock seconds.
+    options : ShootingOptions
+    """
+
+    status: ShootingStatus
+    message: str
+    omega: float
+    period: float
+    initial_state: np.ndarray
+    hb_state: np.ndarray
+    coefficients: np.ndarray = field(repr=False)
+    hb_coefficients: np.ndarray = field(repr=False)
+    hb_error: float
+    hb_error_relative: float
+    state_error: float
+    monodromy: np.ndarray = field(repr=False)
+    multipliers: np.ndarray
+    monodromy_method: str
+    iterations: int
+    residuals: np.ndarray = field(repr=False)
+    nfev: int
+    runtime: float
+    options: ShootingOptions = field(repr=False)
+
+    @property
+    def converged(self) -> bool:
+        return self.status.success
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
+
+    @property
+    def max_modulus(self) -> float:
+        """Largest |mu| (nan when the monodromy is unknown)."""
+        mu = self.multipliers
+        return float(np.max(np.abs(mu))) if mu.size and np.all(np.isfinite(mu)) else float("nan")
+
+    def is_stable(self, tol: float | None = None) -> bool:
+        """All |mu| <= 1 + tol (default tol: :class:`~hbcont.options.StabilityOptions`'s ``tol``)."""
+        tol = StabilityOptions().tol if tol is None else tol
+        return bool(self.max_modulus <= 1.0 + tol)
+
+
+# ---------------------------------------------------------------- input
+
+def _resolve(system_or_model, x):
+    """(residual, ode) for an api system, an HB residual or a model (residual built from the size of x)."""
+    obj = getattr(system_or_model, "res", system_or_model)       # hbcont.api ShipSystem / MDOFSystem
+    if isinstance(obj, ShipModel):
+        H = (x.size - 1) // 2
+        _check("x_hb", x.shape, x.size >= 3 and x.size % 2 == 1, "use 2H+1 coefficients of Delta, H >= 1")
+        obj = ShipHarmonicBalance(obj, H)
+    elif isinstance(obj, MDOFModel):
+        m = obj.coordinates()[0].shape[0]
+        nb = x.size // m if m else 0
+        _check("x_hb", x.shape, m > 0 and x.size == m * nb and nb >= 3 and nb % 2 == 1,
+               f"use m (2H+1) coefficients for the m = {m} element coordinates, H >= 1")
+        obj = MDOFHarmonicBalance(obj, (nb - 1) // 2)
+    model = getattr(obj, "model", None)
+    if not isinstance(model, (ShipModel, MDOFModel)) or not hasattr(obj, "n_unknowns"):
+        raise InputError("system_or_model", type(system_or_model).__name__,
+                         "pass a ShipModel, an MDOFModel, a harmonic-balance residual or a system from "
+                         "hbcont.build_system")
+    _check("x_hb", x.shape, x.size == obj.n_unknowns, f"use a vector of {obj.n_unknowns} unknowns")
+    return obj, as_ode(model)
+
+
+def _hb_state(residual, ode, x, Omega):
+    return np.asarray(ode.state_from_hb(residual, x, Omega), dtype=float)
+
+
+def _hb_coefficients(residual, x):
+    c = getattr(residual, "coefficients", None)
+    return np.asarray(c(x) if c is not None else x, dtype=float).ravel()
+
+
+# ---------------------------------------------------------------- flow
+
+def _settings(ode, options: ShootingOptions, augmented: bool) -> dict:
+    if not augmented:
+        return ivp_settings(ode, options.method, options.rtol, options.atol, options.max_step)
+    kw = {"method": options.method, "rtol": options.rtol, "atol": options.atol}
+    if np.isfinite(options.max_step):
+        kw["max_step"] = options.max_step
+    if options.method in IMPLICIT:
+        n = ode.size
+
+        def jac(T, y):
+            J = ode.jacobian(y[:n])
+            out = np.zeros((n + n * n, n + n * n))
+            out[:n, :n] = J
+            out[n:, n:] = np.kron(J, np.eye(n))
+            return out
+        kw["jac"] = jac
+    return kw
+
+
+def _augmented_field(ode, fun):
+    n = ode.size
+
+    def fun_aug(T, y):
+        s = y[:n]
+        out = np.empty_like(y)
+        out[:n] = fun(T, s)
+        out[n:] = (ode.jacobian(s) @ y[n:].reshape(n, n)).ravel()
+        return out
+    return fun_aug
+
+
+class _Flow:
+    """The period map of one ODE at one Omega, with or without the variational equations."""
+
+    def __init__(self, ode, Omega, options: ShootingOptions, variational: bool):
+        self.ode, self.n, self.options = ode, ode.size, options
+        self.P = 2.0 * np.pi / Omega
+        self.fun = frequency_field(ode, Omega)
+        self.variational = variational
+        kinks = ode.kinks if options.split_at_kinks else None
+        self.kinks = kinks if kinks is not None and len(kinks) else None
+        self.kw = _settings(ode, options, False)
+        if variational:
+            self.fun_aug = _augmented_field(ode, self.fun)
+            self.kw_aug = _settings(ode, options, True)
+            self.kinks_aug = None if self.kinks is None else \
+                np.hstack([self.kinks, np.zeros((self.kinks.shape[0], self.n * self.n))])
+        self.nfev = 0
+
+    def state(self, s0):
+        """Phi_P(s0) without the monodromy (an :class:`~hbcont.timedomain.steady_state.Integration`)."""
+        run = integrate(self.fun, (0.0, self.P), s0, self.kw, kinks=self.kinks)
+        self.nfev += run.nfev
+        return run
+
+    def samples(self, s0, times):
+        """States at the sorted times in [0, P) from the dense output, (n, len(times)); None on failure."""
+        G = self.kinks if self.kinks is not None else np.zeros((0, self.n))
+        pieces, nfev = _dense_segments(self.fun, s0, self.P, self.kw, G, MAX_SEGMENTS)
+        self.nfev += nfev
+        if pieces is None:
+            return None
+        out = np.empty((self.n, len(times)))
+        ends = np.array([p[1] for p in pieces])
+        which = np.minimum(np.searchsorted(ends, times, side="right"), len(pieces) - 1)
+        for k, (_, _, dense) in enumerate(pieces):
+            sel = which == k
+            if np.any(sel):
+                out[:, sel] = dense(times[sel])
+        return out
+
+    def with_monodromy(self, s0):
+        """(Phi_P(s0), M, message); M is None on failure."""
+        if self.variational:
+            y0 = np.concatenate([s0, np.eye(self.n).ravel()])
+            run = integrate(self.fun_aug, (0.0, self.P), y0, self.kw_aug, kinks=self.kinks_aug)
+            self.nfev += run.nfev
+            if not run.success:
+                return run.state[:self.n], None, run.message
+            return run.state[:self.n], run.state[self.n:].reshape(self.n, self.n), ""
+        return self._finite_difference(s0)
+
+    def _finite_difference(self, s0):
+        base = self.state(s0)
+        if not base.success:
+            return base.state, None, base.message
+        h = self.options.fd_step * max(float(np.max(np.abs(s0))), self.options.atol)
+        M = np.empty((self.n, self.n))
+        central = self.options.fd_scheme == "central"
+        for j in range(self.n):
+            e = np.zeros(self.n)
+            e[j] = h
+            plus = self.state(s0 + e)
+            minus = self.state(s0 - e) if central else base
+            if not (plus.success and minus.success):
+                return base.state, None, (plus.message if not plus.success else minus.message)
+            M[:, j] = (plus.state - minus.state) / ((2.0 if central else 1.0) * h)
+        return base.state, M, ""
+
+
+# ---------------------------------------------------------------- driver
+
+def _use_variational(ode, options: ShootingOptions) -> bool:
+    if options.monodromy == "finite-difference":
+        return False
+    if options.monodromy == "variational":
+        if not ode.has_jacobian:
+            raise InputError("shooting.monodromy", "variational",
+                             "the vector field has no finite Jacobian here (an exponent < 1); use 'auto' or "
+                             "'finite-difference'")
+        return True
+    return bool(ode.has_jacobian)
+
+
+def _validate(x_hb, Omega, initial_state):
+    _check("omega", Omega, _is_real(Omega) and Omega > 0, "use a finite frequency > 0")
+    x = np.array(x_hb, dtype=float).ravel()
+    _check("x_hb", "non-finite values", bool(np.all(np.isfinite(x))), "use a finite harmonic-balance solution")
+    if initial_state is not None:
+        s = np.array(initial_state, dtype=float).ravel()
+        _check("initial_state", "non-finite values", bool(np.all(np.isfinite(s))), "use a finite state vector")
+    return x, float(Omega)
+
+
+def _newton(flow, s, options):
+    """Newton on Phi_P(s) - s: (status, s, M, residuals, message)."""
+    n = s.size
+    residuals, M, msg = [], None, ""
+    for _ in range(options.max_iter):
+        phi, M, err = flow.with_monodromy(s)
+        if M is None:
+            return ShootingStatus.INTEGRATION_FAILED, s, None, residuals, err
+        r = phi - s
+        scale = max(float(np.max(np.abs(s))), options.atol)
+        res = float(np.max(np.abs(r))) / scale
+        residuals.append(res)
+        if not (np.isfinite(res) and np.all(np.isfinite(M))):
+            return ShootingStatus.DIVERGED, s, M, residuals, "non-finite period map"
+        if res <= options.tol:
+            return ShootingStatus.CONVERGED, s, M, residuals, msg
+        if len(residuals) >= 3 and res > DIVERGENCE_FACTOR * residuals[0]:
+            return ShootingStatus.DIVERGED, s, M, residuals, f"residual grew to {res:.2e}"
+        A = M - np.eye(n)
+        cond = np.linalg.cond(A)
+        if not cond <= SINGULAR_COND:
+            return ShootingStatus.SINGULAR, s, M, residuals, f"cond(M - I) = {cond:.2e}"
+        s = s - np.linalg.solve(A, r)
+    return ShootingStatus.MAX_ITER, s, M, residuals, ""
+
+
+def _message(status, Omega, residuals, iterations, method, options, extra):
+    res = residuals[-1] if residuals else float("nan")
+    head = (f"shooting at Omega = {Omega:.10g}: {status.value} after {iterations} iteration(s), "
+            f"residual {res:.2e} (tol {options.tol:.1e}), monodromy by {method}")
+    tail = "" if status.success else f"; {status.advice}"
+    return head + (f" ({extra})" if extra else "") + tail
+
+
+def shooting(system_or_model, x_hb, Omega: float, *, options: ShootingOptions = ShootingOptions(),
+             initial_state=None) -> ShootingResult:
+    """Exact periodic orbit near a harmonic-balance solution, its monodromy and multipliers.
+
+    Parameters
+    ----------
+    system_or_model
+        A system from :func:`hbcont.build_system`, a harmonic-balance residual
+        (:class:`~hbcont.hb.ship_residual.ShipHarmonicBalance`,
+        :class:`~hbcont.hb.mdof_residual.MDOFHarmonicBalance`, the paper's
+        first-harmonic form), or a :class:`ShipModel` / :class:`MDOFModel`
+        (the residual is then built for the H that the size of ``x_hb`` implies).
+    x_hb : array
+        The harmonic-balance solution (the unknowns of that residual).
+    Omega : float
+        Forcing frequency (nondimensional encounter frequency for the ship).
+    options : ShootingOptions
+    initial_state : (n,) array, optional
+        Newton start instead of the HB state (``hb_state`` still holds the HB state).
+
+    Returns
+    -------
+    ShootingResult
+        Check ``converged``/``status``; never raises on a numerical failure.
+        Invalid input raises :class:`hbcont.errors.InputError`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from hbcont.models.mdof import duffing
+    >>> from hbcont.hb.mdof_residual import MDOFHarmonicBalance
+    >>> from hbcont.solvers.newton import newton
+    >>> hb = MDOFHarmonicBalance(duffing(), 5)
+    >>> x = newton(lambda z: hb.linearize(z, 0.5)[:2], hb.initial_guess(0.5)).x
+    >>> res = shooting(hb, x, 0.5)
+    >>> res.converged, res.is_stable(), res.hb_error < 1e-6
+    (True, True, True)
+    """
+    if not isinstance(options, ShootingOptions):
+        raise InputError("options", type(options).__name__, "pass a hbcont.stability.floquet.ShootingOptions")
+    t0 = time.perf_counter()
+    x, Omega = _validate(x_hb, Omega, initial_state)
+    residual, ode = _resolve(system_or_model, x)
+    s_hb = _hb_state(residual, ode, x, Omega)
+    s = s_hb.copy()
+    if initial_state is not None:
+        s = np.array(initial_state, dtype=float).ravel()
+        _check("initial_state", s.shape, s.shape == (ode.size,), f"use a state vector of length {ode.size}")
+    variational = _use_variational(ode, options)
+    method = "variational" if variational else "finite-difference"
+    flow = _Flow(ode, Omega, options, variational)
+    status, s, M, residuals, extra = _newton(flow, s, options)
+    c_hb = _hb_coefficients(residual, x)
+    coeffs = np.full(c_hb.shape, np.nan)
+    if M is not None and status is not ShootingStatus.DIVERGED:
+        coeffs = _orbit_coefficients(flow, s, c_hb.size // ode.n_outputs, options)
+        if coeffs is None:
+            status, extra, coeffs = ShootingStatus.INTEGRATION_FAILED, "sampling the orbit failed", \
+                np.full(c_hb.shape, np.nan)
+    n = ode.size
+    M = np.full((n, n), np.nan) if M is None else M
+    mu = _eigenvalues(M)
+    err = float(np.max(np.abs(coeffs - c_hb)))
+    scale = max(float(np.max(np.abs(c_hb))), np.finfo(float).tiny)
+    s_scale = max(float(np.max(np.abs(s))), np.finfo(float).tiny)
+    return ShootingResult(
+        status=status, message=_message(status, Omega, residuals, len(residuals), method, options, extra),
+        omega=Omega, period=2.0 * np.pi / Omega, initial_state=s, hb_state=s_hb, coefficients=coeffs,
+        hb_coefficients=c_hb, hb_error=err, hb_error_relative=err / scale,
+        state_error=float(np.max(np.abs(s - s_hb))) / s_scale, monodromy=M, multipliers=mu,
+        monodromy_method=method, iterations=len(residuals), residuals=np.array(residuals), nfev=flow.nfev,
+        runtime=time.perf_counter() - t0, options=options)
+
+
+def _orbit_coefficients(flow, s, nb, options):
+    """Fourier coefficients (H = (nb-1)/2) of the analysed coordinates over one period from s."""
+    N = options.samples
+    H = (nb - 1) // 2
+    _check("samples", N, 2 * H + 1 <= N, f"use samples >= 2H+1 = {2 * H + 1}")
+    S = flow.samples(s, flow.P * np.arange(N) / N)
+    if S is None:
+        return None
+    return fourier_coefficients(flow.ode.output(S), H).ravel()
+
+
+class _Crossing:
+    """Terminal solve_ivp event ``g @ y = 0`` in one direction."""
+
+    terminal = True
+
+    def __init__(self, g, direction):
+        self.g, self.direction = g, float(direction)
+
+    def __call__(self, t, y):
+        return float(self.g @ y)
+
+
+def _dense_segments(fun, s0, t_end, kw, G, max_segments):
+    """solve_ivp with dense output over (0, t_end), restarted at every zero crossing of ``G @ s``.
+
+    Returns the list of (t0, t1, dense solution) or None on failure, and nfev.
+    (:func:`hbcont.timedomain.steady_state.integrate` does the same for period-end
+    states; its ``t_eval`` path fails when a segment between two crossings holds no
+    sample, so the samples here come from the dense output instead.)
+    """
+    t, s, fired, pieces, nfev = 0.0, np.array(s0, dtype=float), None, [], 0
+    tiny = 64.0 * np.finfo(float).eps * max(1.0, abs(t_end))
+    for _ in range(max_segments):
+        g0 = G @ s
+        heading = np.sign(G @ fun(t, s)) if len(G) else g0
+        side = [heading[j] if (j == fired or g0[j] == 0.0) else np.sign(g0[j]) for j in range(len(G))]
+        events = [_Crossing(G[j], -side[j]) for j in range(len(G)) if side[j] != 0.0]
+        index = [j for j in range(len(G)) if side[j] != 0.0]
+        sol = solve_ivp(fun, (t, t_end), s, events=events or None, dense_output=True, **kw)
+        nfev += sol.nfev + 1
+        if sol.status == -1:
+            return None, nfev
+        pieces.append((t, float(sol.t[-1]), sol.sol))
+        if sol.status != 1:
+            return pieces, nfev
+        te, i = min((ev[0], k) for k, ev in enumerate(sol.t_events) if ev.size)
+        s, t, fired = np.array(sol.y_events[i][0], dtype=float), float(te), index[i]
+        if t_end - t <= tiny:
+            return pieces, nfev
+    return None, nfev
+
+
+def _eigenvalues(M):
+    if not np.all(np.isfinite(M)):
+        return np.full(M.shape[0], np.nan, dtype=complex)
+    mu = np.linalg.eigvals(M).astype(complex)
+    return mu[np.argsort(-np.abs(mu), kind="stable")]
+
+
+def floquet_multipliers_shooting(system_or_model, x_hb, Omega: float, *,
+                                 options: ShootingOptions = ShootingOptions()) -> np.ndarray:
+    """The Floquet multipliers of the exact orbit near ``x_hb``, largest modulus first.
+
+    Raises :class:`hbcont.errors.ConvergenceError` (``partial`` = the
+    :class:`ShootingResult`) when shooting does not converge.
+    """
+    res = shooting(system_or_model, x_hb, Omega, options=options)
+    if not res.converged:
+        raise ConvergenceError(res.message, partial=res)
+    return res.multipliers
+
+
+def multiplier_distance(mu_a, mu_b) -> float:
+    """Largest |mu_a - mu_b| after pairing the two sets optimally (Hungarian assignment).
+
+    Both arrays hold the same number of multipliers in any order; non-finite
+    entries make the distance nan.
+    """
+    a = np.asarray(mu_a, dtype=complex).ravel()
+    b = np.asarray(mu_b, dtype=complex).ravel()
+    _check("multipliers", (a.size, b.size), a.size == b.size, "compare sets of equal size")
+    if not (np.all(np.isfinite(a)) and np.all(np.isfinite(b))):
+        return float("nan")
+    D = np.abs(a[:, None] - b[None, :])
+    r, c = linear_sum_assignment(D)
+    return float(D[r, c].max()) if a.size else 0.0
+
+
+__all__ = ["ShootingOptions", "ShootingResult", "ShootingStatus", "shooting", "floquet_multipliers_shooting",
+           "multiplier_distance"]
