@@ -15,7 +15,7 @@ __version__ = "0.1.0"
 from .branch import Branch, Table  # noqa: E402
 from .config import Config, load_config  # noqa: E402
 from .errors import ConvergenceError, InputError, Termination  # noqa: E402
-from .api import build_model, build_system, compare, fold_curves, resume, solve, sweep, trace  # noqa: E402
+from .api import build_model, build_system, compare, fold_curves, ramp, resume, solve, sweep, timesim, trace  # noqa: E402
 
 
 def save(branches, path, *, config_text=None, append=False):
@@ -37,4 +37,4 @@ def load_all(path):
 
 
 __all__ = ["Branch", "Table", "Config", "load_config", "ConvergenceError", "InputError", "Termination",
-           "build_model", "build_system", "compare", "fold_curves", "resume", "solve", "sweep", "trace", "save", "load", "load_all", "__version__"]
+           "build_model", "build_system", "compare", "fold_curves", "ramp", "timesim", "resume", "solve", "sweep", "trace", "save", "load", "load_all", "__version__"]

@@ -708,3 +708,77 @@ def match_jumps(jumps: Table, folds: Table) -> Table:
             dist[i] = d[j]
     cols.update(nearest_fold=nearest, fold_distance=dist, within_step=(dist == 0))
     return Table(**cols)
+
+
+def timesim(config, omega: float, *, harmonics: int | None = None, start: str = "rest",
+            options=None, name: str = "timesim", **overrides) -> Branch:
+    """Time-domain steady state at one frequency, as a one-point Branch of kind ``"timesim"``.
+
+    ``start="rest"`` integrates from rest (what the system settles to from
+    zero); ``start="hb"`` starts from the smallest-amplitude harmonic-balance
+    solution at ``omega`` (faster convergence onto that orbit).  The
+    observables are those of the harmonic balance (amplitude, peak, E_k,
+    P_in, P_a, P_fluid, balance); the coefficients use the HB ordering.
+    """
+    from .timedomain import SteadyStateOptions, state_from_hb, steady_state
+
+    if start not in ("rest", "hb"):
+        raise InputError("start", start, 'use "rest" or "hb"')
+    omega = as_real("omega", omega, "use a frequency > 0")
+    if omega <= 0:
+        raise InputError("omega", omega, "use a frequency > 0")
+    cfg = load_config(config).with_overrides(harmonics=harmonics, **overrides)
+    H = cfg.analysis["harmonics"]
+    system = build_system(cfg)
+    s0 = None
+    if start == "hb":
+        pts = solve(cfg, omega, stability=False)
+        s0 = state_from_hb(system.res, system.from_coefficients(pts.coefficients[0]), omega)
+    res = steady_state(system.model, omega, harmonics=H, initial_state=s0, options=options or SteadyStateOptions())
+    attrs = dict(system.attrs(), termination=Termination.REACHED_END.value if res.success else res.status.value,
+                 message=res.message, periods=res.periods, order=res.order, start=start, config=cfg.text,
+                 harmonics=H)
+    obs = {k: np.array([float(v)]) for k, v in res.observables.items()}
+    b = Branch(name=name, kind="timesim", omega=np.array([float(omega)]),
+               coefficients=np.asarray(res.coefficients, dtype=float).reshape(1, -1), arrays=obs, attrs=attrs)
+    if not res.success:
+        raise ConvergenceError(res.message, partial=b)
+    return b
+
+
+def ramp(config, direction: str = "up", *, rate: float | None = None, name: str | None = None,
+         start: str = "hb", options=None, **overrides) -> Branch:
+    """A slow linear frequency ramp from omega_min to omega_max (or back) in the time domain.
+
+    Starts (``start="hb"``, default) from the harmonic-balance solution at the
+    first frequency that continues the linear response (the branch a trace
+    from there follows), or (``start="rest"``) from the steady state reached
+    from rest — which can be a subharmonic orbit, and then the ramp stops with
+    a message.  Returns a Branch of kind ``"ramp-up"`` / ``"ramp-down"`` with
+    the first-harmonic envelope and the jumps found in it (the physical
+    counterpart of a naive sweep).
+    """
+    from .timedomain import RampOptions, state_from_hb
+    from .timedomain import ramp as _ramp
+
+    if direction not in ("up", "down"):
+        raise InputError("direction", direction, 'use "up" or "down"')
+    if start not in ("rest", "hb"):
+        raise InputError("start", start, 'use "rest" or "hb"')
+    cfg = load_config(config).with_overrides(**overrides)
+    a = cfg.analysis
+    opts = options or RampOptions()
+    if rate is not None:
+        opts = opts.replace(rate=as_real("rate", rate, "use a ramp rate dOmega/dT > 0"))
+    system = build_system(cfg)
+    w0, w1 = (a["omega_min"], a["omega_max"]) if direction == "up" else (a["omega_max"], a["omega_min"])
+    s0 = None
+    if start == "hb":
+        pt = solve(cfg, w0, x0=system.initial_guess(w0), stability=False)
+        s0 = state_from_hb(system.res, system.from_coefficients(pt.coefficients[0]), w0)
+    res = _ramp(system.model, w0, w1, initial_state=s0, options=opts)
+    attrs = dict(system.attrs(), config=cfg.text)
+    b = res.to_branch(name=name or f"ramp-{direction}", attrs=attrs)
+    if not res.success:
+        raise ConvergenceError(res.message, partial=b)
+    return b

@@ -109,6 +109,25 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("--log", choices=("auto", "yes", "no"), default="auto",
                    help="continue in log(param) (auto: when the window spans a factor 10)")
 
+    ts = sub.add_parser("timesim", help="time-domain steady state at one frequency")
+    ts.add_argument("config", help="TOML config file")
+    ts.add_argument("--omega", type=_positive_float, required=True, help="frequency Omega")
+    ts.add_argument("-o", "--output", required=True, help="output HDF5 file")
+    ts.add_argument("--harmonics", type=_harmonics, help="harmonics kept in the stored coefficients")
+    ts.add_argument("--from-hb", action="store_true", help="start from the harmonic-balance solution, not from rest")
+    ts.add_argument("--name", help="branch name in the file")
+
+    rp = sub.add_parser("ramp", help="slow frequency ramp in the time domain (physical jumps)")
+    rp.add_argument("config", help="TOML config file")
+    rp.add_argument("--direction", choices=("up", "down"), required=True)
+    rp.add_argument("-o", "--output", required=True, help="output HDF5 file")
+    rp.add_argument("--rate", type=_positive_float, help="dOmega/dT (default 1e-4)")
+    rp.add_argument("--from-rest", action="store_true",
+                    help="start from the steady state reached from rest (default: the harmonic-balance solution)")
+    rp.add_argument("--omega-min", type=_positive_float, help="lowest Omega")
+    rp.add_argument("--omega-max", type=_positive_float, help="highest Omega")
+    rp.add_argument("--name", help="branch name in the file")
+
     r = sub.add_parser("run", help="trace a config end to end: HDF5 file, PNG figure and a summary")
     r.add_argument("config", help="TOML config file")
     r.add_argument("-o", "--output-dir", default="results", help="output folder (default: results)")
@@ -221,6 +240,29 @@ def cmd_folds(args, stop):
     print(f"saved to {args.output}")
     if stop():
         raise _Interrupted(f"folds interrupted; partial fold curves saved to {args.output}")
+
+
+def cmd_timesim(args, stop):
+    from . import api
+    _check_output(args.output)
+    b = _run_branch(lambda st: api.timesim(args.config, args.omega, harmonics=args.harmonics,
+                                           start="hb" if args.from_hb else "rest",
+                                           name=args.name or "timesim"), args.output, stop, "timesim")
+    print(f"timesim at Omega = {args.omega:g}: {b.attrs.get('periods')} periods, amplitude {b.amplitude[0]:.6g}, "
+          f"{b.termination}; saved to {args.output}")
+
+
+def cmd_ramp(args, stop):
+    from . import api
+    _check_output(args.output)
+    b = _run_branch(lambda st: api.ramp(args.config, args.direction, rate=args.rate, name=args.name,
+                                        start="rest" if args.from_rest else "hb",
+                                        omega_min=args.omega_min, omega_max=args.omega_max),
+                    args.output, stop, "ramp")
+    print(_one_line(b, args.output))
+    for j in b.jumps.rows():
+        print(f"  jump at Omega = {j['omega']:.6g} (resolution {j['resolution']:.2g}): "
+              f"amplitude {j['amplitude_before']:.4g} -> {j['amplitude_after']:.4g}")
 
 
 def cmd_compare(args, stop):
@@ -370,7 +412,7 @@ def _text_summary(s: dict, indent=""):
     return "\n".join(lines)
 
 
-COMMANDS = {"trace": cmd_trace, "compare": cmd_compare, "folds": cmd_folds, "sweep": cmd_sweep, "run": cmd_run, "info": cmd_info, "plot": cmd_plot}
+COMMANDS = {"trace": cmd_trace, "compare": cmd_compare, "folds": cmd_folds, "timesim": cmd_timesim, "ramp": cmd_ramp, "sweep": cmd_sweep, "run": cmd_run, "info": cmd_info, "plot": cmd_plot}
 
 
 def main(argv=None) -> int:

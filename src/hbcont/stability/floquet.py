@@ -534,7 +534,7 @@ def shooting(system_or_model, x_hb, Omega: float, *, options: ShootingOptions = 
     status, s, M, residuals, extra = _newton(flow, s, options)
     c_hb = _hb_coefficients(residual, x)
     coeffs = np.full(c_hb.shape, np.nan)
-    if M is not None and status is not ShootingStatus.DIVERGED:
+    if status.success:
         coeffs = _orbit_coefficients(flow, s, c_hb.size // ode.n_outputs, options)
         if coeffs is None:
             status, extra, coeffs = ShootingStatus.INTEGRATION_FAILED, "sampling the orbit failed", \
