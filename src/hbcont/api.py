@@ -267,16 +267,46 @@ def _continuation_branch(system, cfg, result, *, name, direction, opts, stabilit
     counters = dict(result.counters, points=len(result.lam))
     attrs = {"termination": result.termination.value, "message": result.message, "config": cfg.text,
              "direction": direction, "counters": counters, "options": opts.to_dict(), "stability": bool(stability)}
-    branch = make_branch(system, result.lam, result.x, name=name, kind="continuation", attrs=attrs)
+    lam, xs = list(result.lam), list(result.x)
+    fold_idx = [i for i, _ in result.folds]
+    fold_cols = None
     if result.folds:
-        idx = np.array([i for i, _ in result.folds], dtype=int)
         pts = [f for _, f in result.folds]
-        branch.folds = Table(omega=np.array([f.lam for f in pts]), amplitude=branch.amplitude[idx], index=idx,
-                             precision=np.array([f.precision for f in pts]),
-                             status=np.array([f.status for f in pts], dtype=object))
-    if stability and len(branch):
-        branch = add_stability(system, branch, stability_options, opts, should_stop)
+        fold_cols = dict(omega=np.array([f.lam for f in pts]), precision=np.array([f.precision for f in pts]),
+                         status=np.array([f.status for f in pts], dtype=object))
+    stab = None
+    if stability and len(lam):
+        got = _stability_of_points(system, lam, xs, fold_idx, stability_options, opts, should_stop,
+                                   counters.get("piece_starts", [0])[1:])
+        if got is None:
+            attrs["message"] += "; stability not computed (interrupted)"
+            if attrs["termination"] == Termination.REACHED_END.value:
+                attrs["termination"] = Termination.USER_STOP.value
+        else:
+            n_before = len(lam)
+            lam, xs, stab, fold_idx, bif_rows = got
+            counters["points"] = len(lam)
+            if "piece_starts" in counters and len(lam) != n_before:
+                inserted = sorted(r["index"] for r in bif_rows if r["kind"] != "fold")
+                counters["piece_starts"] = [int(s + sum(1 for k, j in enumerate(inserted) if j - k <= s))
+                                            for s in counters["piece_starts"]]
+    branch = make_branch(system, lam, xs, name=name, kind="continuation", attrs=attrs)
+    if fold_cols is not None:
+        idx = np.array(fold_idx, dtype=int)
+        branch.folds = Table(omega=fold_cols["omega"], amplitude=branch.amplitude[idx], index=idx,
+                             precision=fold_cols["precision"], status=fold_cols["status"])
+    if stab is not None:
+        _attach_stability(branch, stab, bif_rows)
     return branch
+
+
+def _stability_of_points(system, lam, xs, fold_idx, options, copts, should_stop, breaks):
+    """Labels, multipliers and inserted bifurcation points; None when interrupted."""
+    sopts = options or StabilityOptions()
+    stab = branch_stability(system, lam, xs, fold_idx, sopts, copts, should_stop=should_stop, breaks=breaks)
+    if stab is None:
+        return None
+    return _insert_bifurcations(system, lam, xs, stab, fold_idx, sopts)
 
 
 def add_stability(system, branch: Branch, options: StabilityOptions | None = None,
@@ -287,18 +317,17 @@ def add_stability(system, branch: Branch, options: StabilityOptions | None = Non
     returned without stability (``attrs["stability"]`` stays True so that a
     resumed run computes it).
     """
-    sopts = options or StabilityOptions()
-    copts = continuation_options or ContinuationOptions()
     xs = [system.from_coefficients(c) for c in branch.coefficients]
     fold_idx = [int(i) for i in branch.folds.index]
-    stab = branch_stability(system, list(branch.omega), xs, fold_idx, sopts, copts, should_stop=should_stop,
-                            breaks=branch.piece_starts()[1:])
-    if stab is None:
+    got = _stability_of_points(system, list(branch.omega), xs, fold_idx, options,
+                               continuation_options or ContinuationOptions(), should_stop,
+                               branch.piece_starts()[1:])
+    if got is None:
         branch.attrs["message"] = branch.attrs.get("message", "") + "; stability not computed (interrupted)"
         if branch.termination == Termination.REACHED_END.value:
             branch.attrs["termination"] = Termination.USER_STOP.value
         return branch
-    lam, xs, stab, new_folds, bif_rows = _insert_bifurcations(system, list(branch.omega), xs, stab, fold_idx, sopts)
+    lam, xs, stab, new_folds, bif_rows = got
     if len(lam) != len(branch):
         folds = branch.folds.columns
         branch = make_branch(system, lam, xs, name=branch.name, kind=branch.kind, attrs=branch.attrs)

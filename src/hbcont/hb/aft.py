@@ -101,7 +101,10 @@ class ZeroCrossingQuadrature:
         b = self.basis
         u = b.E @ x
         pos = u > 0
-        i = np.nonzero(pos != np.roll(pos, -1))[0]
+        change = pos[1:] != pos[:-1]
+        i = np.flatnonzero(change)
+        if pos[-1] != pos[0]:
+            i = np.append(i, b.N - 1)
         if i.size == 0:
             return i.astype(float)
         ua, ub = u[i], u[(i + 1) % b.N]
@@ -112,7 +115,8 @@ class ZeroCrossingQuadrature:
             S = b.synthesis(t)
             step = (S @ x) / (S @ dx)
             t_new = np.clip(t - step, lo, lo + self._h)
-            done = np.max(np.abs(t_new - t)) < 1e-15
+            # quadratic convergence: once a step is below 1e-12 the remaining error is ~1e-24
+            done = np.max(np.abs(t_new - t)) < 1e-12
             t = t_new
             if done:
                 break

@@ -136,9 +136,10 @@ def _has_shifted_pair(lam, Omega, tol=1e-7):
     The smallest-|Im| picks are the best-resolved copies, so a tight tolerance
     suffices; a hit triggers the eigenvector test of :func:`_is_copy`.
     """
-    r = lam - 1j * Omega * np.rint(lam.imag / Omega)
+    k = np.rint(lam.imag / Omega)
+    r = lam - 1j * Omega * k
     d = np.abs(r[:, None] - r[None, :])
-    np.fill_diagonal(d, np.inf)
+    d[k[:, None] == k[None, :]] = np.inf  # equal shifts: repeated exponents (e.g. heave and pitch), not copies
     return bool(np.any(d <= tol * (np.abs(r)[:, None] + Omega)))
 
 
