@@ -394,7 +394,7 @@ def _check_result(branch, raise_on_failure):
 def trace(config, *, harmonics: int | None = None, omega_min: float | None = None, omega_max: float | None = None,
           stability: bool = True, name: str | None = None, direction: str = "up",
           options: ContinuationOptions | None = None, stability_options: StabilityOptions | None = None,
-          raise_on_failure: bool = True, should_stop=None, **overrides) -> Branch:
+          pieces: bool = True, raise_on_failure: bool = True, should_stop=None, **overrides) -> Branch:
     """The complete response curve from omega_min to omega_max by arclength continuation.
 
     Passes through folds and follows unstable segments; folds are located
@@ -406,6 +406,13 @@ def trace(config, *, harmonics: int | None = None, omega_min: float | None = Non
     harmonics, omega_min, omega_max : overrides of the ``[analysis]`` keys
     direction : "up" (start at omega_min) or "down" (start at omega_max)
     options : ContinuationOptions, optional
+    pieces : bool
+        After the first branch, look for solutions at both window ends that
+        it does not contain (by the same amplitude scans as the fresh starts)
+        and trace each into the window: a response curve can enter the window
+        in several disconnected pieces (e.g. past a fold that lies outside the
+        window).  The pieces are kept in one branch (``Branch.piece_starts()``).
+        Isolated closed branches that touch neither end are not searched.
     raise_on_failure : raise :class:`ConvergenceError` (with the partial branch) if
         the branch does not reach the end of the window
 
@@ -425,12 +432,8 @@ def trace(config, *, harmonics: int | None = None, omega_min: float | None = Non
     opts = _continuation_options(options, a)
     lam0, lam1 = (a["omega_min"], a["omega_max"]) if direction == "up" else (a["omega_max"], a["omega_min"])
     result = _start_and_continue(system, lam0, lam1, opts, should_stop)
-    if result.termination is Termination.LEFT_WINDOW:
-        # the curve turned back to where it started: the rest of the window lies on another piece of
-        # the response curve; trace it from the other end and keep both pieces in one branch
-        other = _start_and_continue(system, lam1, lam0, opts, should_stop)
-        if len(other.lam):
-            result = _join_pieces(result, other)
+    if result.termination in (Termination.LEFT_WINDOW, Termination.REACHED_END) and pieces:
+        result = _add_other_pieces(system, result, lam0, lam1, opts, should_stop)
     branch = _continuation_branch(system, cfg, result, name=name or "continuation", direction=direction, opts=opts,
                                   stability=stability, stability_options=stability_options,
                                   should_stop=should_stop)
@@ -446,20 +449,54 @@ def _start_and_continue(system, lam0, lam1, opts, should_stop):
     return result
 
 
-def _join_pieces(first, second) -> ContinuationResult:
-    """Two disconnected pieces of one response curve; ``counters["pieces"]`` marks where the second starts."""
-    n = len(first.lam)
-    folds = list(first.folds) + [(i + n, f) for i, f in second.folds]
-    counters = dict(first.counters)
-    for k, v in second.counters.items():
-        if isinstance(v, (int, float)) and k != "last_ds":
-            counters[k] = counters.get(k, 0) + v
-    counters["piece_starts"] = [0, n]
-    counters["last_ds"] = second.counters.get("last_ds")
-    term = second.termination if second.termination is not Termination.LEFT_WINDOW else Termination.LEFT_WINDOW
-    msg = (f"two pieces: the first ({first.message}); the second, traced from the other end: {second.message}")
-    return ContinuationResult(np.concatenate([first.lam, second.lam]), np.concatenate([first.x, second.x]),
-                              np.concatenate([first.tangent, second.tangent]), folds, term, msg, counters)
+def _add_other_pieces(system, first, lam0, lam1, opts, should_stop, max_pieces: int = 8):
+    """Trace the solutions at the window ends that the first piece does not contain."""
+    pieces = [first]
+    for edge, other in ((lam1, lam0), (lam0, lam1)):
+        for x0 in system.candidate_starts(edge):
+            if len(pieces) >= max_pieces or (should_stop is not None and should_stop()):
+                break
+            sol = newton(lambda z: system.linearize(z, edge, False)[:2], x0, NewtonOptions(),
+                         residual=lambda z: system.residual(z, edge))
+            if not sol.converged or any(_has_point(p, sol.x, edge) for p in pieces):
+                continue
+            piece = continue_branch(system, sol.x, edge, other, options=opts, should_stop=should_stop,
+                                    lam_name="Omega")
+            if len(piece.lam) > 1:
+                pieces.append(piece)
+    return pieces[0] if len(pieces) == 1 else _join_pieces(pieces)
+
+
+def _has_point(piece, x, lam, rtol=1e-6):
+    at = np.nonzero(np.abs(piece.lam - lam) <= 1e-12 * max(1.0, abs(lam)))[0]
+    scale = max(np.linalg.norm(x), 1e-300)
+    return any(np.linalg.norm(piece.x[i] - x) <= rtol * scale for i in at)
+
+
+def _join_pieces(pieces) -> ContinuationResult:
+    """Disconnected pieces of one response curve; ``counters["piece_starts"]`` marks where each starts."""
+    starts, folds, lams, xs, ts, msgs = [], [], [], [], [], []
+    counters = {}
+    n = 0
+    for k, p in enumerate(pieces):
+        starts.append(n)
+        folds.extend((i + n, f) for i, f in p.folds)
+        lams.append(p.lam)
+        xs.append(p.x)
+        ts.append(p.tangent)
+        msgs.append(f"piece {k + 1}: {p.message}")
+        for key, v in p.counters.items():
+            if isinstance(v, (int, float)) and key != "last_ds":
+                counters[key] = counters.get(key, 0) + v
+        n += len(p.lam)
+    counters["piece_starts"] = starts
+    counters["last_ds"] = pieces[-1].counters.get("last_ds")
+    failed = [p.termination for p in pieces if not p.termination.success]
+    term = failed[0] if failed else pieces[0].termination
+    if not failed and any(p.termination is Termination.REACHED_END for p in pieces):
+        term = Termination.REACHED_END
+    return ContinuationResult(np.concatenate(lams), np.concatenate(xs), np.concatenate(ts), folds, term,
+                              f"{len(pieces)} pieces; " + "; ".join(msgs), counters)
 
 
 def resume(branch: Branch, *, options: ContinuationOptions | None = None, raise_on_failure: bool = True,

@@ -166,20 +166,17 @@ class PaperFirstHarmonic:
     def all_solutions(self, Omega, d_min: float = 1e-10, d_max: float = 1e3, per_decade: int = 100):
         """Every first-harmonic solution at ``Omega`` with d_min <= Delta1 <= d_max.
 
-        Roots of :meth:`consistency` bracketed on a log grid and refined by
-        Brent's method; returns X vectors sorted by amplitude.  An independent
+        Roots of :meth:`consistency` bracketed on a log grid (with the pair
+        detection of :func:`hbcont.solvers.scan.scan_roots`) and refined by
+        bisection; returns X vectors sorted by amplitude.  An independent
         way to count solutions (and so to check folds) at H = 1.
         """
-        from scipy.optimize import brentq
+        from ..solvers.scan import scan_roots
 
         grid = np.logspace(np.log10(d_min), np.log10(d_max), int(per_decade * np.log10(d_max / d_min)) + 1)
         g, _ = self.consistency(grid, Omega)
-        out = []
-        for i in np.nonzero(np.sign(g[:-1]) * np.sign(g[1:]) < 0)[0]:
-            D = brentq(lambda d: self.consistency(np.array([d]), Omega)[0][0], grid[i], grid[i + 1],
-                       xtol=1e-15 * grid[i], rtol=1e-15)
-            out.append(self.consistency(np.array([D]), Omega)[1][0])
-        return out
+        roots = scan_roots(lambda d: self.consistency(np.array([d]), Omega)[0][0], grid, g)
+        return [self.consistency(np.array([D]), Omega)[1][0] for D in roots]
 
     def candidate_starts(self, Omega):
         """Start values for a fresh solve: the linear response and every exact solution."""

@@ -206,16 +206,10 @@ class MDOFHarmonicBalance:
             N = complex(F[1], -F[2]) / A
             return uf / (1.0 + g1 * N)
 
-        vals = np.array([abs(response(A)) - A for A in amps])
-        for i in np.nonzero(np.sign(vals[:-1]) * np.sign(vals[1:]) < 0)[0]:
-            a, b = amps[i], amps[i + 1]
-            for _ in range(40):  # bisection on the log of A
-                mid = np.sqrt(a * b)
-                if np.sign(abs(response(mid)) - mid) == np.sign(vals[i]):
-                    a = mid
-                else:
-                    b = mid
-            U = response(np.sqrt(a * b))
+        from ..solvers.scan import scan_roots
+
+        for A in scan_roots(lambda A: abs(response(A)) - A, amps):
+            U = response(A)
             x = np.zeros(self.n_unknowns)
             x[1], x[2] = U.real, -U.imag
             yield x

@@ -32,10 +32,13 @@ from finite differences of the flow,
 
     M e_j = (Phi_P(s0 + h e_j) - Phi_P(s0 - h e_j)) / (2 h),   h = fd_step * |s0|_inf
 
-(``fd_scheme="central"``, 2n + 1 integrations; ``"forward"``: n + 1).  The
-truncation error is O(h^2) (central) and the integration error contributes
-about rtol |Phi| / h, because each perturbed run has its own step sequence:
-with the defaults (rtol = 1e-11, fd_step = 1e-5) both are near 1e-6 of |M|.
+(``fd_scheme="central"``; ``"forward"``: one-sided).  The 2n + 1 (or n + 1)
+copies are integrated as one system with one step sequence (internal
+numerical differentiation, Bock 1981), so the integration error, which
+would otherwise enter the quotient as about rtol |Phi| / h, is nearly the
+same for all copies and largely cancels; the truncation error is O(h^2)
+(central).  The measured accuracy is in ``tests/validation/test_floquet.py``
+and ``docs/stability.md``.
 ``monodromy="finite-difference"`` forces this route for any exponent (a
 cross-check of the variational route).
 
@@ -125,12 +128,17 @@ class ShootingOptions(_Options):
     max_iter : int
         Newton iterations, i.e. period maps with monodromy, before status
         ``max-iterations`` (default 12; 2–4 are usual from an H >= 3 start).
+    backtrack : int
+        Step halvings in a row when an iterate increases the residual
+        (default 4; 0 gives plain Newton).  Each halving costs an iteration.
     monodromy : {"auto", "variational", "finite-difference"}
         "auto" (default): variational equations where the vector field has a
         continuous Jacobian (p, q >= 1), finite differences otherwise.
     fd_step : float
-        Finite-difference step relative to ``|s0|_inf`` (default 1e-5; see the
-        module docstring for the error balance).
+        Finite-difference step relative to ``|s0|_inf`` (default 1e-5).  The
+        integration error of the copies grows like 1/h below about 1e-6 and
+        the truncation error like h^2 above 1e-4 (measured for p = 0.5 and
+        q = 0.5, ``docs/stability.md``).
     fd_scheme : {"central", "forward"}
         Central (default, error O(h^2), 2n + 1 runs) or forward (O(h), n + 1 runs).
     samples : int
@@ -142,11 +150,12 @@ class ShootingOptions(_Options):
     """
 
     method: str = "DOP853"
-    rtol: float = 1e-11
-    atol: float = 1e-13
+    rtol: float = 1e-12
+    atol: float = 1e-14
     max_step: float = float("inf")
     tol: float = 1e-9
     max_iter: int = 12
+    backtrack: int = 4
     monodromy: str = "auto"
     fd_step: float = 1e-5
     fd_scheme: str = "central"
@@ -161,6 +170,7 @@ class ShootingOptions(_Options):
                isinstance(self.max_step, (int, float)) and not isinstance(self.max_step, bool) and self.max_step > 0,
                "use a number > 0 (inf for no limit)")
         _count("shooting.max_iter", self.max_iter, 1)
+        _count("shooting.backtrack", self.backtrack, 0)
         _count("shooting.samples", self.samples, 3)
         _check("shooting.monodromy", self.monodromy, self.monodromy in MONODROMY, f"use one of {list(MONODROMY)}")
         _check("shooting.fd_scheme", self.fd_scheme, self.fd_scheme in FD_SCHEMES, f"use one of {list(FD_SCHEMES)}")
@@ -241,7 +251,8 @@ class ShootingResult:
     residuals : (iterations,) array
         ``|Phi_P(s0) - s0|_inf / |s0|_inf`` at each iterate.
     nfev : int
-        Vector-field evaluations (augmented system counted once per call).
+        Vector-field evaluations, per trajectory (the augmented variational
+        system counts once per call; k finite-difference copies count k).
     runtime : float
         Wall-clock seconds.
     options : ShootingOptions
@@ -405,21 +416,38 @@ class _Flow:
         return self._finite_difference(s0)
 
     def _finite_difference(self, s0):
-        base = self.state(s0)
-        if not base.success:
-            return base.state, None, base.message
+        """Period map of s0 and of its 2n (central) or n (forward) perturbations in one integration.
+
+        All copies share one step sequence (the ODE classes evaluate (size, k)
+        states at once), so the integration error of the difference quotient
+        varies smoothly with the perturbation; the integrator restarts at the
+        zero crossings of the unperturbed copy (those of the perturbed copies
+        lie within about h of them).
+        """
+        n = self.n
         h = self.options.fd_step * max(float(np.max(np.abs(s0))), self.options.atol)
-        M = np.empty((self.n, self.n))
+        E = h * np.eye(n)
         central = self.options.fd_scheme == "central"
-        for j in range(self.n):
-            e = np.zeros(self.n)
-            e[j] = h
-            plus = self.state(s0 + e)
-            minus = self.state(s0 - e) if central else base
-            if not (plus.success and minus.success):
-                return base.state, None, (plus.message if not plus.success else minus.message)
-            M[:, j] = (plus.state - minus.state) / ((2.0 if central else 1.0) * h)
-        return base.state, M, ""
+        Y0 = np.hstack([s0[:, None], s0[:, None] + E] + ([s0[:, None] - E] if central else []))
+        k = Y0.shape[1]
+        fun = self.fun
+
+        def fun_copies(T, y):
+            return fun(T, y.reshape(n, k)).ravel()
+
+        G = None
+        if self.kinks is not None:
+            G = np.zeros((self.kinks.shape[0], n * k))
+            G[:, ::k] = self.kinks                    # the unperturbed copy is column 0
+        kw = {key: v for key, v in self.kw.items() if key not in ("jac", "vectorized")}
+        run = integrate(fun_copies, (0.0, self.P), Y0.ravel(), kw, kinks=G)
+        self.nfev += run.nfev * k
+        Y = run.state.reshape(n, k)
+        if not run.success:
+            return Y[:, 0], None, run.message
+        plus = Y[:, 1:n + 1]
+        minus = Y[:, n + 1:] if central else Y[:, :1]
+        return Y[:, 0], (plus - minus) / ((2.0 if central else 1.0) * h), ""
 
 
 # ---------------------------------------------------------------- driver
@@ -447,28 +475,39 @@ def _validate(x_hb, Omega, initial_state):
 
 
 def _newton(flow, s, options):
-    """Newton on Phi_P(s) - s: (status, s, M, residuals, message)."""
+    """Newton on Phi_P(s) - s with step halving: (status, s, M, residuals, message).
+
+    An iterate whose residual exceeds that of the previous accepted one is
+    replaced by the previous point plus half the step (at most
+    ``options.backtrack`` times in a row; then it is accepted anyway).
+    """
     n = s.size
-    residuals, M, msg = [], None, ""
+    residuals, last, halvings, M = [], None, 0, None
     for _ in range(options.max_iter):
         phi, M, err = flow.with_monodromy(s)
         if M is None:
             return ShootingStatus.INTEGRATION_FAILED, s, None, residuals, err
         r = phi - s
-        scale = max(float(np.max(np.abs(s))), options.atol)
-        res = float(np.max(np.abs(r))) / scale
+        res = float(np.max(np.abs(r))) / max(float(np.max(np.abs(s))), options.atol)
         residuals.append(res)
-        if not (np.isfinite(res) and np.all(np.isfinite(M))):
+        finite = np.isfinite(res) and bool(np.all(np.isfinite(M)))
+        if finite and res <= options.tol:
+            return ShootingStatus.CONVERGED, s, M, residuals, ""
+        if last is not None and not (finite and res <= last[1]) and halvings < options.backtrack:
+            halvings += 1
+            s = last[0] + last[2] * 0.5 ** halvings
+            continue
+        if not finite:
             return ShootingStatus.DIVERGED, s, M, residuals, "non-finite period map"
-        if res <= options.tol:
-            return ShootingStatus.CONVERGED, s, M, residuals, msg
         if len(residuals) >= 3 and res > DIVERGENCE_FACTOR * residuals[0]:
             return ShootingStatus.DIVERGED, s, M, residuals, f"residual grew to {res:.2e}"
         A = M - np.eye(n)
         cond = np.linalg.cond(A)
         if not cond <= SINGULAR_COND:
             return ShootingStatus.SINGULAR, s, M, residuals, f"cond(M - I) = {cond:.2e}"
-        s = s - np.linalg.solve(A, r)
+        step = -np.linalg.solve(A, r)
+        last, halvings = (s, res, step), 0
+        s = s + step
     return ShootingStatus.MAX_ITER, s, M, residuals, ""
 
 

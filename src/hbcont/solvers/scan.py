@@ -1,0 +1,70 @@
+"""All roots of a scalar function on an interval: grid scan, pair detection, refinement.
+
+Used for the amplitude scans that find every first-harmonic solution at one
+frequency (``g(A) = |response(A)| - A``).  Near a sharp resonance two roots
+can fall between neighbouring grid points, where ``g`` dips below zero and
+comes back without a sign change on the grid; every interior local minimum
+of ``g`` on the grid that does not change sign (a positive minimum or a
+negative maximum) is therefore refined by golden section and, if the
+refined extremum has the other sign, split into two bracketed roots.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+GOLDEN = 0.5 * (3.0 - np.sqrt(5.0))
+
+
+def _bisect(f, a, fa, b, iterations):
+    for _ in range(iterations):
+        m = np.sqrt(a * b) if a > 0 and b > 0 else 0.5 * (a + b)
+        fm = f(m)
+        if np.sign(fm) == np.sign(fa):
+            a, fa = m, fm
+        else:
+            b = m
+    return np.sqrt(a * b) if a > 0 and b > 0 else 0.5 * (a + b)
+
+
+def _golden_min(f, a, b, iterations):
+    """Minimum of f on [a, b] by golden-section search (in log space for positive a, b)."""
+    la, lb = (np.log(a), np.log(b)) if a > 0 else (a, b)
+    g = (lambda t: f(np.exp(t))) if a > 0 else f
+    c = lb - (1 - GOLDEN) * (lb - la)
+    d = la + (1 - GOLDEN) * (lb - la)
+    fc, fd = g(c), g(d)
+    for _ in range(iterations):
+        if fc < fd:
+            lb, d, fd = d, c, fc
+            c = lb - (1 - GOLDEN) * (lb - la)
+            fc = g(c)
+        else:
+            la, c, fc = c, d, fd
+            d = la + (1 - GOLDEN) * (lb - la)
+            fd = g(d)
+    t = c if fc < fd else d
+    return (np.exp(t) if a > 0 else t), min(fc, fd)
+
+
+def scan_roots(f, grid, values=None, *, bisect_iterations: int = 60, golden_iterations: int = 40) -> list:
+    """Roots of ``f`` on the sorted ``grid`` (positive grids are bisected in log space).
+
+    ``values`` may hold f on the grid already.  Returns the roots sorted.
+    """
+    grid = np.asarray(grid, dtype=float)
+    v = np.array([f(t) for t in grid]) if values is None else np.asarray(values, dtype=float)
+    roots = []
+    for i in np.nonzero(np.sign(v[:-1]) * np.sign(v[1:]) < 0)[0]:
+        roots.append(_bisect(f, grid[i], v[i], grid[i + 1], bisect_iterations))
+    # a positive local minimum (or a negative local maximum) on the grid may hide a pair of roots
+    inner = v[1:-1]
+    minima = (inner <= v[:-2]) & (inner <= v[2:]) & (inner > 0)
+    maxima = (inner >= v[:-2]) & (inner >= v[2:]) & (inner < 0)
+    for i in np.nonzero(minima | maxima)[0] + 1:
+        sign = 1.0 if v[i] > 0 else -1.0
+        t_ext, g_ext = _golden_min(lambda t: sign * f(t), grid[i - 1], grid[i + 1], golden_iterations)
+        if g_ext < 0:
+            f_ext = sign * g_ext
+            roots.append(_bisect(f, grid[i - 1], v[i - 1], t_ext, bisect_iterations))
+            roots.append(_bisect(f, t_ext, f_ext, grid[i + 1], bisect_iterations))
+    return sorted(roots)
