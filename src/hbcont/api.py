@@ -17,7 +17,7 @@ from .errors import ConvergenceError, FileFormatError, InputError, Termination, 
 from .hb.first_harmonic import PaperFirstHarmonic
 from .hb.mdof_residual import MDOFHarmonicBalance
 from .hb.ship_residual import ShipHarmonicBalance
-from .models.mdof import duffing
+from .models.mdof import duffing, two_dof
 from .models.ship import (EquipmentParameters, IsolatorParameters, ShipModel, ShipParameters,
                           WaveParameters)
 from .options import ContinuationOptions, NewtonOptions, StabilityOptions, SweepOptions
@@ -36,6 +36,9 @@ def build_model(config):
             IsolatorParameters(**s["isolator"]), WaveParameters(**s["wave"]))
     if cfg.model == "duffing":
         return duffing(**s["duffing"])
+    if cfg.model == "two-dof":
+        t = dict(s["two-dof"])
+        return two_dof(k3=t.pop("cubic"), force=(t.pop("force1"), t.pop("force2")), **t)
     raise InputError("model", cfg.model, f"use one of {list(SECTIONS)}")
 
 

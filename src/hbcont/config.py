@@ -80,6 +80,14 @@ DUFFING_KEYS = {
     "cubic": _num("use a finite number (cubic stiffness k3; negative softens)", lambda v: True, required=True),
     "force": _num("use a finite number (forcing amplitude F)", lambda v: True, required=True),
 }
+TWO_DOF_KEYS = {
+    "m1": _gt0("mass 1", default=1.0), "m2": _gt0("mass 2", default=1.0),
+    "c1": _ge0("damper mass 1 to ground", default=0.02), "c2": _ge0("damper between the masses", default=0.02),
+    "k1": _gt0("spring mass 1 to ground", default=1.0), "k2": _gt0("spring between the masses", default=1.0),
+    "cubic": _num("use a finite number (cubic spring k3 x1^3, mass 1 to ground)", lambda v: True, required=True),
+    "force1": _num("use a finite number (force amplitude on mass 1)", lambda v: True, default=0.1),
+    "force2": _num("use a finite number (force amplitude on mass 2)", lambda v: True, default=0.0),
+}
 ANALYSIS_KEYS = {
     "harmonics": Key(int, "use an integer from 1 to 100", lambda v: 1 <= v <= 100, 1),
     "omega_min": _gt0("nondimensional frequency", required=True),
@@ -94,6 +102,7 @@ SECTIONS = {
     "ship": {"ship": SHIP_KEYS, "equipment": EQUIPMENT_KEYS, "isolator": ISOLATOR_KEYS,
              "wave": WAVE_KEYS, "analysis": ANALYSIS_KEYS},
     "duffing": {"duffing": DUFFING_KEYS, "analysis": ANALYSIS_KEYS},
+    "two-dof": {"two-dof": TWO_DOF_KEYS, "analysis": ANALYSIS_KEYS},
 }
 MODELS = tuple(SECTIONS)
 

@@ -73,8 +73,12 @@ def _piece_segments(branch, lo, hi):
     return [(max(a - 1, 0), b, i % 2 == 0) for i, (a, b) in enumerate(zip(edges[:-1], edges[1:]))]
 
 
+#: markers of the stability changes other than folds (folds are open triangles)
+BIFURCATION_MARKERS = {"period-doubling": "s", "neimark-sacker": "D", "branch-point": "o"}
+
+
 def plot_branch(branch, quantity: str = "amplitude", *, db: bool = False, ax=None, label=None, color=None,
-                log=None, mark_folds: bool = True, **line_kw):
+                log=None, mark_folds: bool = True, label_bifurcations: bool = True, **line_kw):
     """Plot one branch against Omega; returns ``(fig, ax)``.
 
     ``linestyle`` styles the stable (or, without stability, alternate) segments
@@ -100,6 +104,12 @@ def plot_branch(branch, quantity: str = "amplitude", *, db: bool = False, ax=Non
         fi = np.clip(np.asarray(branch.folds.index, dtype=int), 0, len(w) - 1)
         fy = values_at_folds(branch, quantity, db) if quantity == "amplitude" else y[fi]
         ax.plot(branch.folds.omega, fy, "v", color=color, ms=6, mfc="white", label=None)
+    for kind, marker in BIFURCATION_MARKERS.items():
+        rows = [r for r in branch.bifurcations.rows() if r["kind"] == kind]
+        if rows:
+            bi = np.clip(np.array([int(r["index"]) for r in rows]), 0, len(w) - 1)
+            ax.plot(w[bi], y[bi], marker, color=color, ms=7, mfc="none", mew=1.5,
+                    label=f"{kind}" if label_bifurcations else None)
     for row in branch.jumps.rows():
         i = int(row["index"])
         ax.annotate("", xy=(w[i], y[i]), xytext=(w[i - 1], y[i - 1]),

@@ -74,7 +74,7 @@ from ..models.mdof import MDOFModel
 from ..models.ship import ShipModel
 from ..options import StabilityOptions, _Options
 from ..timedomain.equations import as_ode, fourier_coefficients
-from ..timedomain.steady_state import IMPLICIT, METHODS, frequency_field, integrate, ivp_settings
+from ..timedomain.steady_state import IMPLICIT, METHODS, frequency_field, ivp_settings
 
 MONODROMY = ("auto", "variational", "finite-difference")
 FD_SCHEMES = ("central", "forward")
@@ -364,55 +364,55 @@ def _augmented_field(ode, fun):
     return fun_aug
 
 
+class _Trajectory:
+    """One integration over a period: end state, dense output per smooth segment, counters."""
+
+    def __init__(self, pieces, state, success, message, nfev):
+        self.pieces, self.state, self.success, self.message, self.nfev = pieces, state, success, message, nfev
+
+    def at(self, times, rows):
+        """Components ``rows`` of the state at sorted times in [0, P), (len(rows), len(times))."""
+        out = np.empty((len(rows), len(times)))
+        ends = np.array([p[1] for p in self.pieces])
+        which = np.minimum(np.searchsorted(ends, times, side="right"), len(self.pieces) - 1)
+        for k, (_, _, dense) in enumerate(self.pieces):
+            sel = which == k
+            if np.any(sel):
+                out[:, sel] = dense(times[sel])[rows]
+        return out
+
+
 class _Flow:
-    """The period map of one ODE at one Omega, with or without the variational equations."""
+    """The period map of one ODE at one Omega, with the monodromy by variational equations or copies."""
 
     def __init__(self, ode, Omega, options: ShootingOptions, variational: bool):
         self.ode, self.n, self.options = ode, ode.size, options
         self.P = 2.0 * np.pi / Omega
         self.fun = frequency_field(ode, Omega)
         self.variational = variational
-        kinks = ode.kinks if options.split_at_kinks else None
-        self.kinks = kinks if kinks is not None and len(kinks) else None
-        self.kw = _settings(ode, options, False)
-        if variational:
-            self.fun_aug = _augmented_field(ode, self.fun)
-            self.kw_aug = _settings(ode, options, True)
-            self.kinks_aug = None if self.kinks is None else \
-                np.hstack([self.kinks, np.zeros((self.kinks.shape[0], self.n * self.n))])
+        kinks = ode.kinks if options.split_at_kinks else np.zeros((0, self.n))
+        self.kinks = np.asarray(kinks, dtype=float).reshape(-1, self.n)
+        self.kw = _settings(ode, options, augmented=variational)
+        if not variational:   # the copies are integrated as one flat system: no (size, size) Jacobian
+            self.kw = {key: v for key, v in self.kw.items() if key not in ("jac", "vectorized")}
         self.nfev = 0
+        self.last = None       # (s0, trajectory, rows of the unperturbed state)
 
-    def state(self, s0):
-        """Phi_P(s0) without the monodromy (an :class:`~hbcont.timedomain.steady_state.Integration`)."""
-        run = integrate(self.fun, (0.0, self.P), s0, self.kw, kinks=self.kinks)
-        self.nfev += run.nfev
-        return run
-
-    def samples(self, s0, times):
-        """States at the sorted times in [0, P) from the dense output, (n, len(times)); None on failure."""
-        G = self.kinks if self.kinks is not None else np.zeros((0, self.n))
-        pieces, nfev = _dense_segments(self.fun, s0, self.P, self.kw, G, MAX_SEGMENTS)
-        self.nfev += nfev
-        if pieces is None:
-            return None
-        out = np.empty((self.n, len(times)))
-        ends = np.array([p[1] for p in pieces])
-        which = np.minimum(np.searchsorted(ends, times, side="right"), len(pieces) - 1)
-        for k, (_, _, dense) in enumerate(pieces):
-            sel = which == k
-            if np.any(sel):
-                out[:, sel] = dense(times[sel])
-        return out
+    def _run(self, fun, y0, G, copies):
+        traj = _dense_segments(fun, y0, self.P, self.kw, G, MAX_SEGMENTS)
+        self.nfev += traj.nfev * copies
+        return traj
 
     def with_monodromy(self, s0):
         """(Phi_P(s0), M, message); M is None on failure."""
         if self.variational:
-            y0 = np.concatenate([s0, np.eye(self.n).ravel()])
-            run = integrate(self.fun_aug, (0.0, self.P), y0, self.kw_aug, kinks=self.kinks_aug)
-            self.nfev += run.nfev
-            if not run.success:
-                return run.state[:self.n], None, run.message
-            return run.state[:self.n], run.state[self.n:].reshape(self.n, self.n), ""
+            n = self.n
+            G = np.hstack([self.kinks, np.zeros((self.kinks.shape[0], n * n))])
+            traj = self._run(_augmented_field(self.ode, self.fun), np.concatenate([s0, np.eye(n).ravel()]), G, 1)
+            self.last = (s0.copy(), traj, np.arange(n))
+            if not traj.success:
+                return traj.state[:n], None, traj.message
+            return traj.state[:n], traj.state[n:].reshape(n, n), ""
         return self._finite_difference(s0)
 
     def _finite_difference(self, s0):
@@ -435,19 +435,25 @@ class _Flow:
         def fun_copies(T, y):
             return fun(T, y.reshape(n, k)).ravel()
 
-        G = None
-        if self.kinks is not None:
-            G = np.zeros((self.kinks.shape[0], n * k))
-            G[:, ::k] = self.kinks                    # the unperturbed copy is column 0
-        kw = {key: v for key, v in self.kw.items() if key not in ("jac", "vectorized")}
-        run = integrate(fun_copies, (0.0, self.P), Y0.ravel(), kw, kinks=G)
-        self.nfev += run.nfev * k
-        Y = run.state.reshape(n, k)
-        if not run.success:
-            return Y[:, 0], None, run.message
+        G = np.zeros((self.kinks.shape[0], n * k))
+        G[:, ::k] = self.kinks                    # the unperturbed copy is column 0
+        traj = self._run(fun_copies, Y0.ravel(), G, k)
+        self.last = (s0.copy(), traj, np.arange(n) * k)
+        Y = traj.state.reshape(n, k)
+        if not traj.success:
+            return Y[:, 0], None, traj.message
         plus = Y[:, 1:n + 1]
         minus = Y[:, n + 1:] if central else Y[:, :1]
         return Y[:, 0], (plus - minus) / ((2.0 if central else 1.0) * h), ""
+
+    def samples(self, s0, times):
+        """States at sorted times in [0, P) (n, len(times)), from the last run if it started at s0."""
+        if self.last is not None and np.array_equal(self.last[0], s0) and self.last[1].success:
+            return self.last[1].at(times, self.last[2])
+        traj = _dense_segments(self.fun, s0, self.P, _settings(self.ode, self.options, False),
+                               self.kinks, MAX_SEGMENTS)
+        self.nfev += traj.nfev
+        return traj.at(times, np.arange(self.n)) if traj.success else None
 
 
 # ---------------------------------------------------------------- driver
@@ -616,34 +622,35 @@ class _Crossing:
         return float(self.g @ y)
 
 
-def _dense_segments(fun, s0, t_end, kw, G, max_segments):
+def _dense_segments(fun, s0, t_end, kw, G, max_segments) -> "_Trajectory":
     """solve_ivp with dense output over (0, t_end), restarted at every zero crossing of ``G @ s``.
 
-    Returns the list of (t0, t1, dense solution) or None on failure, and nfev.
-    (:func:`hbcont.timedomain.steady_state.integrate` does the same for period-end
-    states; its ``t_eval`` path fails when a segment between two crossings holds no
-    sample, so the samples here come from the dense output instead.)
+    The same restarts as :func:`hbcont.timedomain.steady_state.integrate`
+    (every Runge–Kutta step inside one smooth piece), plus the dense output
+    of every piece for sampling the orbit.
     """
     t, s, fired, pieces, nfev = 0.0, np.array(s0, dtype=float), None, [], 0
     tiny = 64.0 * np.finfo(float).eps * max(1.0, abs(t_end))
     for _ in range(max_segments):
         g0 = G @ s
         heading = np.sign(G @ fun(t, s)) if len(G) else g0
+        nfev += 1 if len(G) else 0
         side = [heading[j] if (j == fired or g0[j] == 0.0) else np.sign(g0[j]) for j in range(len(G))]
-        events = [_Crossing(G[j], -side[j]) for j in range(len(G)) if side[j] != 0.0]
         index = [j for j in range(len(G)) if side[j] != 0.0]
+        events = [_Crossing(G[j], -side[j]) for j in index]
         sol = solve_ivp(fun, (t, t_end), s, events=events or None, dense_output=True, **kw)
-        nfev += sol.nfev + 1
+        nfev += sol.nfev
         if sol.status == -1:
-            return None, nfev
+            return _Trajectory(pieces, s, False, sol.message, nfev)
         pieces.append((t, float(sol.t[-1]), sol.sol))
         if sol.status != 1:
-            return pieces, nfev
+            return _Trajectory(pieces, np.array(sol.y[:, -1], dtype=float), True, "", nfev)
         te, i = min((ev[0], k) for k, ev in enumerate(sol.t_events) if ev.size)
         s, t, fired = np.array(sol.y_events[i][0], dtype=float), float(te), index[i]
         if t_end - t <= tiny:
-            return pieces, nfev
-    return None, nfev
+            return _Trajectory(pieces, s, True, "", nfev)
+    return _Trajectory(pieces, s, False, f"more than {max_segments} zero crossings of a non-smooth argument in one "
+                       "period (chattering near zero); set split_at_kinks=False", nfev)
 
 
 def _eigenvalues(M):
