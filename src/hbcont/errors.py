@@ -72,6 +72,7 @@ class Termination(enum.Enum):
     DS_BELOW_MIN = "ds-below-min"
     START_FAILED = "start-failed"
     NEWTON_FAILED = "newton-failed"
+    UNBOUNDED = "unbounded"
     USER_STOP = "user-stop"
     EVENT = "event"
 
@@ -102,6 +103,10 @@ _ADVICE = {
     Termination.NEWTON_FAILED: (
         "Newton did not converge and no fallback start recovered; reduce the step "
         "or increase NewtonOptions.max_iter"
+    ),
+    Termination.UNBOUNDED: (
+        "the solution grows without bound (an undamped resonance or a softening law without limit); "
+        "add damping, check the model, or raise ContinuationOptions.x_max"
     ),
     Termination.USER_STOP: "stopped by the user (interrupt or callback); resume from the saved file",
     Termination.EVENT: "stopped at a requested event",

@@ -124,7 +124,7 @@ class ContinuationOptions(_Options):
     Attributes
     ----------
     ds0, ds_min, ds_max : float
-        Initial, minimum and maximum step (defaults 0.01, 1e-7, 0.08).
+        Initial, minimum and maximum step (defaults 0.01, 1e-7, 0.2).
     max_steps : int
         Step budget (default 5000).
     predictor : {"tangent", "secant"}
@@ -135,7 +135,12 @@ class ContinuationOptions(_Options):
     max_iter : int
         Corrector iterations before the step is rejected (default 8).
     target_iter : int
-        Iteration count the step control aims at (default 3).
+        Iteration count the step control aims at (default 4; with the
+        quadratic-convergence acceptance a step converging in 2–3 iterations
+        grows, so steps follow the branch's curvature (max_angle) rather than
+        the corrector's comfort; peaks of the paper's hull resonances are then
+        resolved to about 4e-4 in amplitude with 2.5 times fewer points than
+        with 3).
     max_contraction : float
         Reject when |dy_{k+1}| / |dy_k| exceeds this (default 0.6).
     max_angle : float
@@ -155,16 +160,20 @@ class ContinuationOptions(_Options):
         Smallest sigma_x (default 1e-12).
     lam_scale : float
         Scale of the parameter in the metric (default 1.0).
+    x_max : float
+        The run stops with ``Termination.UNBOUNDED`` when |x|_2 exceeds this
+        (default 1e10, in the units of the unknowns: for hbcont's models a
+        nondimensional amplitude far beyond any physical response).
     """
 
     ds0: float = 0.01
     ds_min: float = 1e-7
-    ds_max: float = 0.08
+    ds_max: float = 0.2
     max_steps: int = 5000
     predictor: str = "tangent"
     corrector: str = "keller"
     max_iter: int = 8
-    target_iter: int = 3
+    target_iter: int = 4
     max_contraction: float = 0.6
     max_angle: float = 20.0
     step_growth: float = 2.0
@@ -176,10 +185,11 @@ class ContinuationOptions(_Options):
     scaling: str = "relative"
     x_floor: float = 1e-12
     lam_scale: float = 1.0
+    x_max: float = 1e10
 
     def __post_init__(self):
         for name in ("ds0", "ds_min", "ds_max", "max_contraction", "max_angle", "xtol", "ftol", "fold_tol",
-                     "x_floor", "lam_scale"):
+                     "x_floor", "lam_scale", "x_max"):
             _positive(f"continuation.{name}", getattr(self, name))
         _check("continuation.ds0", self.ds0, self.ds_min <= self.ds0 <= self.ds_max,
                f"need ds_min <= ds0 <= ds_max (ds_min = {self.ds_min}, ds_max = {self.ds_max})")

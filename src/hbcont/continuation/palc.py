@@ -262,6 +262,12 @@ def continue_branch(system, x0, lam0: float, lam_end: float, *, options: Continu
             break
         if on_step is not None:
             on_step(st)
+        size = float(np.linalg.norm(st.x))
+        if size > options.x_max:
+            term = Termination.UNBOUNDED
+            msg = (f"|x| = {size:.3g} exceeds x_max = {options.x_max:g} near {lam_name} = {st.lam:.10g}; "
+                   f"{term.advice}")
+            break
         if options.detect_folds and np.sign(st.t[-1]) != np.sign(ts[-1][-1]) and st.t[-1] != 0:
             fold = locate_fold(system, (xs[-1], lams[-1], ts[-1]), (st.x, st.lam, st.t), options)
             st.counters["linearize"] += fold.evaluations

@@ -68,9 +68,22 @@ class MDOFHarmonicBalance:
              [make_quadrature(b, e.law, quadrature, nodes) for e in g if e.on == "velocity"])
             for g in groups]
         self._single = self.m == 1 and sum(len(d) + len(v) for d, v in self._elements) == 1
+        # one element coordinate: harmonic k of G acts on (a_k, b_k) as  gr * V + gi * V[swap]
+        kk = b.k
+        self._kidx = kk
+        self._swap = np.arange(b.size)
+        self._swap[1::2] += 1
+        self._swap[2::2] -= 1
+        self._sign = np.zeros(b.size)
+        self._sign[1::2] = 1.0
+        self._sign[2::2] = -1.0
+        self._has_velocity = any(len(v) for _, v in self._elements)
         self._kh = np.arange(b.H + 1, dtype=float)
         self._I = np.eye(self.n_unknowns)
         self._scalar = model.ndof == 1
+        if self._scalar:
+            self._mck = (float(model.M[0, 0]), float(model.C[0, 0]), float(model.K[0, 0]))
+            self._c2 = (self.Cd[:, 0][:, None] * self.Cd[:, 0][None, :])[None]
         self._cache_omega = None
         self._var = self._variational_constants()
         self.nfev = 0
@@ -93,14 +106,13 @@ class MDOFHarmonicBalance:
         kh = self._kh
         w = kh * Omega
         if self._scalar:  # one DOF: scalar receptance, no matrix algebra
-            m0, c0, k0 = md.M[0, 0], md.C[0, 0], md.K[0, 0]
+            m0, c0, k0 = self._mck
             h = 1.0 / (k0 - m0 * w * w + 1j * c0 * w)
             dh = -h * h * (-2.0 * m0 * kh * w + 1j * c0 * kh)
-            Hk = h[:, None, None]
-            c2 = Cd[:, 0][:, None] * Cd[:, 0][None, :]
-            G = h[:, None, None] * c2
-            dG = dh[:, None, None] * c2
-            dH = dh[:, None, None]
+            Hk = h.reshape(-1, 1, 1)
+            dH = dh.reshape(-1, 1, 1)
+            G = Hk * self._c2
+            dG = dH * self._c2
         else:
             Hk = self.receptance(w)                                                # (H+1, n, n)
             dZ = -2.0 * (kh * kh * Omega)[:, None, None] * md.M[None] + 1j * kh[:, None, None] * md.C[None]
@@ -115,6 +127,10 @@ class MDOFHarmonicBalance:
             idx = np.arange(self.m) * self.nb
             e[idx + 1], e[idx + 2] = uf.real, -uf.imag
             de[idx + 1], de[idx + 2] = duf.real, -duf.imag
+        if self.m == 1:  # per-coefficient real factors of the complex harmonic multiplication
+            g, dg = G[:, 0, 0], dG[:, 0, 0]
+            kidx, sign = self._kidx, self._sign
+            self._fast = (g.real[kidx], sign * g.imag[kidx], dg.real[kidx], sign * dg.imag[kidx])
         self._cache = (G, dG, e, de, Hk)
         self._cache_omega = Omega
         return self._cache
@@ -161,6 +177,9 @@ class MDOFHarmonicBalance:
         self.nfev += 1
         G, _, e, _, _ = self._linear(Omega)
         F, _, _ = self.force(x, Omega, jacobian=False)
+        if self.m == 1:
+            gr, gi, _, _ = self._fast
+            return np.asarray(x, dtype=float) - e + gr * F + gi * F[self._swap]
         return np.asarray(x, dtype=float) - e + apply_harmonic(G, F, self.m, self.nb)
 
     def linearize(self, x, Omega, need_lambda: bool = True):
@@ -169,6 +188,18 @@ class MDOFHarmonicBalance:
         G, dG, e, de, _ = self._linear(Omega)
         F, JF, dF = self.force(x, Omega)
         m, nb = self.m, self.nb
+        if m == 1:  # the cheap path: elementwise products and one row permutation
+            gr, gi, dgr, dgi = self._fast
+            sw = self._swap
+            r = x - e + gr * F + gi * F[sw]
+            J = gr[:, None] * JF + gi[:, None] * JF[sw]
+            J += self._I
+            if not need_lambda:
+                return r, J, None
+            dr = dgr * F + dgi * F[sw] - de
+            if self._has_velocity:
+                dr += gr * dF + gi * dF[sw]
+            return r, J, dr
         r = x - e + apply_harmonic(G, F, m, nb)
         J = apply_harmonic(G, JF, m, nb)
         J += self._I

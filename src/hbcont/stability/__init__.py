@@ -4,7 +4,7 @@ The shooting names are re-exported lazily, so importing the Hill modules does
 not import the time-domain integrators.
 """
 _FLOQUET = ("ShootingOptions", "ShootingResult", "ShootingStatus", "shooting", "floquet_multipliers_shooting",
-            "multiplier_distance")
+            "multiplier_distance", "crossing_kind", "locate_stability_change")
 
 
 def __getattr__(name):

@@ -673,6 +673,93 @@ def floquet_multipliers_shooting(system_or_model, x_hb, Omega: float, *,
     return res.multipliers
 
 
+def crossing_kind(multipliers, tol: float | None = None) -> str:
+    """Type of the critical multiplier (largest modulus) of a set: how the unit circle is crossed there.
+
+    ``"neimark-sacker"`` for a complex pair, ``"period-doubling"`` for a real
+    negative multiplier, ``"fold"`` for a real positive one (a fold or a
+    branch point of the period-1 branch; :mod:`hbcont.stability.labels`
+    tells them apart by the located folds).  ``tol`` (default: the
+    :class:`~hbcont.options.StabilityOptions` tol) is the imaginary part,
+    relative to the modulus, below which the multiplier counts as real.
+    """
+    tol = StabilityOptions().tol if tol is None else tol
+    mu = np.asarray(multipliers, dtype=complex)
+    c = mu[int(np.argmax(np.abs(mu)))]
+    if abs(c.imag) > tol * max(1.0, abs(c)):
+        return "neimark-sacker"
+    return "period-doubling" if c.real < 0 else "fold"
+
+
+def _hb_at(system, x_a, omega_a, x_b, omega_b, omega, newton_options):
+    from ..solvers.newton import newton
+
+    w = (omega - omega_a) / (omega_b - omega_a)
+    x0 = (1.0 - w) * np.asarray(x_a, dtype=float) + w * np.asarray(x_b, dtype=float)
+    r = newton(lambda z: system.linearize(z, omega, False)[:2], x0, newton_options,
+               residual=lambda z: system.residual(z, omega))
+    return r.x if r.converged else None
+
+
+def locate_stability_change(system, omega_a: float, x_a, omega_b: float, x_b, *,
+                            options: ShootingOptions = ShootingOptions(), omega_tol: float = 1e-6,
+                            newton_options=None) -> dict:
+    """The frequency between two HB points of a branch where shooting's largest |mu| crosses 1.
+
+    Bisection in Omega on ``max |mu| - 1`` of :func:`shooting`, each trial
+    point the harmonic-balance solution at that Omega (Newton from the chord
+    between the two points, so the segment must not contain a fold).
+
+    Returns
+    -------
+    dict with ``omega`` (midpoint of the final bracket), ``bracket``
+    (Omega_lo, Omega_hi), ``status`` ("located" when the bracket is below
+    ``omega_tol``, "no-sign-change", "newton-failed" or "shooting-failed"),
+    ``kind`` (:func:`crossing_kind` on the unstable side), ``multipliers``
+    (of the unstable side), ``evaluations`` and ``runtime`` [s].
+    """
+    from ..options import NewtonOptions
+
+    if not (_is_real(omega_a) and _is_real(omega_b) and omega_a != omega_b):
+        raise InputError("omega_a, omega_b", (omega_a, omega_b), "use two different finite frequencies")
+    _positive("omega_tol", omega_tol)
+    nopts = newton_options or NewtonOptions()
+    t0 = time.perf_counter()
+    ends = []
+    for x, w in ((x_a, omega_a), (x_b, omega_b)):
+        ends.append(shooting(system, x, w, options=options))
+    out = {"omega": float("nan"), "bracket": (float(omega_a), float(omega_b)), "kind": "", "multipliers": None,
+           "evaluations": 2}
+    if not all(r.converged for r in ends):
+        return dict(out, status="shooting-failed", runtime=time.perf_counter() - t0)
+    g = [r.max_modulus - 1.0 for r in ends]
+    if g[0] * g[1] > 0:
+        return dict(out, status="no-sign-change", runtime=time.perf_counter() - t0)
+    lo, hi = (float(omega_a), float(omega_b))
+    glo, unstable = g[0], (ends[0] if g[0] > 0 else ends[1])
+    status = "located"
+    while abs(hi - lo) > omega_tol:
+        mid = 0.5 * (lo + hi)
+        x = _hb_at(system, x_a, omega_a, x_b, omega_b, mid, nopts)
+        if x is None:
+            status = "newton-failed"
+            break
+        r = shooting(system, x, mid, options=options)
+        out["evaluations"] += 1
+        if not r.converged:
+            status = "shooting-failed"
+            break
+        gm = r.max_modulus - 1.0
+        if gm > 0:
+            unstable = r
+        if gm * glo > 0:
+            lo, glo = mid, gm
+        else:
+            hi = mid
+    return dict(out, omega=0.5 * (lo + hi), bracket=(lo, hi), status=status, kind=crossing_kind(unstable.multipliers),
+                multipliers=unstable.multipliers, runtime=time.perf_counter() - t0)
+
+
 def multiplier_distance(mu_a, mu_b) -> float:
     """Largest |mu_a - mu_b| after pairing the two sets optimally (Hungarian assignment).
 
@@ -690,4 +777,4 @@ def multiplier_distance(mu_a, mu_b) -> float:
 
 
 __all__ = ["ShootingOptions", "ShootingResult", "ShootingStatus", "shooting", "floquet_multipliers_shooting",
-           "multiplier_distance"]
+           "multiplier_distance", "crossing_kind", "locate_stability_change"]
