@@ -397,7 +397,8 @@ def _check_result(branch, raise_on_failure):
 def trace(config, *, harmonics: int | None = None, omega_min: float | None = None, omega_max: float | None = None,
           stability: bool = True, name: str | None = None, direction: str = "up",
           options: ContinuationOptions | None = None, stability_options: StabilityOptions | None = None,
-          pieces: bool = True, raise_on_failure: bool = True, should_stop=None, **overrides) -> Branch:
+          pieces: bool = True, isolas: int | bool = False, raise_on_failure: bool = True, should_stop=None,
+          **overrides) -> Branch:
     """The complete response curve from omega_min to omega_max by arclength continuation.
 
     Passes through folds and follows unstable segments; folds are located
@@ -415,7 +416,13 @@ def trace(config, *, harmonics: int | None = None, omega_min: float | None = Non
         and trace each into the window: a response curve can enter the window
         in several disconnected pieces (e.g. past a fold that lies outside the
         window).  The pieces are kept in one branch (``Branch.piece_starts()``).
-        Isolated closed branches that touch neither end are not searched.
+        Isolated closed branches that touch neither end: see ``isolas``.
+    isolas : bool or int
+        Also search for isolated closed branches: at ``isolas`` frequencies
+        (120 for True) spread over the window, count the solutions reachable
+        from the fresh starts (the first-harmonic amplitude scans) and compare
+        with the branch's; every solution the branch misses starts a new piece,
+        followed until it closes.  Costs about one amplitude scan per frequency.
     raise_on_failure : raise :class:`ConvergenceError` (with the partial branch) if
         the branch does not reach the end of the window
 
@@ -437,6 +444,8 @@ def trace(config, *, harmonics: int | None = None, omega_min: float | None = Non
     result = _start_and_continue(system, lam0, lam1, opts, should_stop)
     if result.termination in (Termination.LEFT_WINDOW, Termination.REACHED_END) and pieces:
         result = _add_other_pieces(system, result, lam0, lam1, opts, should_stop)
+    if isolas and result.termination.success:
+        result = _add_isolas(system, result, lam0, lam1, opts, should_stop, isolas if isolas > 1 else 120)
     branch = _continuation_branch(system, cfg, result, name=name or "continuation", direction=direction, opts=opts,
                                   stability=stability, stability_options=stability_options,
                                   should_stop=should_stop)
@@ -468,6 +477,67 @@ def _add_other_pieces(system, first, lam0, lam1, opts, should_stop, max_pieces: 
             if len(piece.lam) > 1:
                 pieces.append(piece)
     return pieces[0] if len(pieces) == 1 else _join_pieces(pieces)
+
+
+def _crossing_states(result, lam):
+    """Interpolated branch states where the branch crosses ``lam`` (never across pieces)."""
+    starts = set(result.counters.get("piece_starts", [0])[1:])
+    d = result.lam - lam
+    out = []
+    for i in np.nonzero(np.sign(d[:-1]) * np.sign(d[1:]) <= 0)[0]:
+        if i + 1 in starts or d[i] == d[i + 1]:
+            continue
+        s = d[i] / (d[i] - d[i + 1])
+        out.append(result.x[i] + s * (result.x[i + 1] - result.x[i]))
+    return out
+
+
+def _add_isolas(system, result, lam0, lam1, opts, should_stop, n_grid, max_isolas: int = 8):
+    """Trace solutions that the branch does not contain (isolated closed curves)."""
+    lo, hi = min(lam0, lam1), max(lam0, lam1)
+    pieces = [result]
+    grid = np.linspace(lo, hi, n_grid + 2)[1:-1]
+    for lam in grid:
+        if len(pieces) > max_isolas or (should_stop is not None and should_stop()):
+            break
+        sols = []
+        for x0 in system.candidate_starts(lam):
+            r = newton(lambda z: system.linearize(z, lam, False)[:2], x0, NewtonOptions(),
+                       residual=lambda z: system.residual(z, lam))
+            if r.converged and not any(np.linalg.norm(r.x - s) <= 1e-8 * max(np.linalg.norm(s), 1e-300)
+                                       for s in sols):
+                sols.append(r.x)
+        while True:
+            on = [x for p in pieces for x in _crossing_states(p, lam)]
+            if len(sols) <= len(on):
+                break
+            dist = [min((np.linalg.norm(x - y) / max(np.linalg.norm(x), 1e-300) for y in on), default=np.inf)
+                    for x in sols]
+            k = int(np.argmax(dist))
+            if dist[k] < 1e-2:  # every solution is (to interpolation accuracy) on a traced piece
+                break
+            iso = continue_branch(system, sols[k], lam, hi, options=opts, should_stop=should_stop,
+                                  window=(lo, hi), lam_name="Omega", closed=True)
+            if len(iso.lam) <= 2:
+                break
+            pieces.append(iso)
+    return pieces[0] if len(pieces) == 1 else _join_pieces(_flatten_pieces(pieces))
+
+
+def _flatten_pieces(pieces):
+    """Split already-joined results back into their pieces (for a new join)."""
+    out = []
+    for p in pieces:
+        starts = p.counters.get("piece_starts", [0])
+        if len(starts) == 1:
+            out.append(p)
+            continue
+        ends = list(starts[1:]) + [len(p.lam)]
+        for a, b in zip(starts, ends):
+            folds = [(i - a, f) for i, f in p.folds if a <= i < b]
+            out.append(ContinuationResult(p.lam[a:b], p.x[a:b], p.tangent[a:b], folds, p.termination, p.message,
+                                          {k: v for k, v in p.counters.items() if k != "piece_starts"}))
+    return out
 
 
 def _has_point(piece, x, lam, rtol=1e-6):

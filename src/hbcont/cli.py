@@ -88,6 +88,8 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--no-stability", action="store_true", help="skip stability")
     t.add_argument("--direction", choices=("up", "down"), default="up", help="start at omega_min (up) or omega_max")
     t.add_argument("--resume", metavar="FILE", help="continue the stored branch of FILE from its last point")
+    t.add_argument("--isolas", action="store_true",
+                   help="also search for isolated closed branches (one amplitude scan per frequency, slower)")
 
     c = sub.add_parser("compare", help="continuation plus naive up and down sweeps, jumps matched to folds")
     common(c)
@@ -213,7 +215,8 @@ def cmd_trace(args, stop):
     api.load_config(args.config)  # validate before anything else
     b = _run_branch(lambda st: api.trace(args.config, harmonics=args.harmonics, omega_min=args.omega_min,
                                          omega_max=args.omega_max, stability=not args.no_stability,
-                                         name=args.name, direction=args.direction, should_stop=st),
+                                         name=args.name, direction=args.direction, isolas=args.isolas,
+                                         should_stop=st),
                     args.output, stop, "trace")
     print(_one_line(b, args.output))
 

@@ -124,7 +124,11 @@ class ContinuationOptions(_Options):
     Attributes
     ----------
     ds0, ds_min, ds_max : float
-        Initial, minimum and maximum step (defaults 0.01, 1e-7, 0.2).
+        Initial, minimum and maximum step (defaults 0.01, 1e-7, 0.12).
+        Stability is evaluated at the branch points, so ds_max also bounds the
+        narrowest unstable interval that can be seen: on the paper's ship with
+        q = 0.5 a Neimark–Sacker interval of width 0.023 in Omega is found with
+        0.12 and missed with 0.2.
     max_steps : int
         Step budget (default 5000).
     predictor : {"tangent", "secant"}
@@ -168,7 +172,7 @@ class ContinuationOptions(_Options):
 
     ds0: float = 0.01
     ds_min: float = 1e-7
-    ds_max: float = 0.2
+    ds_max: float = 0.12
     max_steps: int = 5000
     predictor: str = "tangent"
     corrector: str = "keller"
@@ -214,6 +218,21 @@ class StabilityOptions(_Options):
 
     Attributes
     ----------
+    method : {"auto", "hill", "monodromy"}
+        ``"hill"``: Hill's method at every point; ``"monodromy"``: the monodromy
+        matrix of the variational equations integrated over one period
+        (:mod:`hbcont.stability.monodromy`); ``"auto"`` (default): Hill where its
+        truncated spectrum resolves the system, i.e. where the fastest natural
+        frequency of the mean linearised system is at most (H_s + 1/2) Omega
+        (then a copy of every exponent lies near the fundamental strip), and
+        the monodromy elsewhere (for the ship: the hull modes at low Omega) —
+        provided the orbit has at least ``monodromy_min_harmonics`` harmonics:
+        the variational equations of a one-harmonic orbit are not those of the
+        true orbit (its missing harmonics show up as spurious parametric
+        instabilities), while Hill's method with the solution's own H is
+        consistent with its folds.
+    monodromy_min_harmonics : int
+        See ``method`` (default 3).
     harmonics : int or None
         Harmonics of the Hill matrix; None (default) uses the H of the
         solution, for which the Hill matrix at s = 0 is the harmonic-balance
@@ -238,6 +257,8 @@ class StabilityOptions(_Options):
         the chord parameter (default 1e-10).
     """
 
+    method: str = "auto"
+    monodromy_min_harmonics: int = 3
     harmonics: int | None = None
     max_size: int = 96
     sorting: str = "imaginary"
@@ -246,6 +267,9 @@ class StabilityOptions(_Options):
 
     def __post_init__(self):
         _count("stability.max_size", self.max_size, 2)
+        _count("stability.monodromy_min_harmonics", self.monodromy_min_harmonics, 1)
+        _check("stability.method", self.method, self.method in ("auto", "hill", "monodromy"),
+               'use "auto", "hill" or "monodromy"')
         if self.harmonics is not None:
             _count("stability.harmonics", self.harmonics, 1)
         _check("stability.sorting", self.sorting, self.sorting in ("imaginary", "symmetry"),

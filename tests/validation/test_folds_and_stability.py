@@ -154,3 +154,22 @@ def test_linear_ship_multipliers_are_exact():
             D = np.abs(mu[:, None] - exact[None, :])
             r, c = linear_sum_assignment(D)
             assert D[r, c].max() < 1e-10
+
+
+def test_isola_is_found_and_matches_the_solution_count():
+    """Flexible ship q = 2: a closed branch near Omega 0.33-0.43 that no end of the window reaches."""
+    from hbcont.hb.first_harmonic import PaperFirstHarmonic
+
+    cfg = hbcont.load_config("studies/paper/paper.toml")
+    plain = hbcont.trace(cfg, stability=False)
+    full = hbcont.trace(cfg, stability=False, isolas=True)
+    assert len(full.piece_starts()) == len(plain.piece_starts()) + 1
+    model = hbcont.build_model(cfg)
+    for w in (0.36, 0.38, 0.40):
+        exact = len(PaperFirstHarmonic(model).all_solutions(w))   # independent: the amplitude scan
+        assert plain.solution_count(w) == exact - 2
+        assert full.solution_count(w) == exact
+    start = full.piece_starts()[-1]
+    iso = full.omega[start:]
+    assert iso[0] == iso[-1]                       # closed
+    assert 0.32 < iso.min() < 0.34 and 0.42 < iso.max() < 0.44

@@ -150,7 +150,9 @@ def _locate_by_chord(system, left, right, options, evals, max_iter: int = 60):
     for _ in range(max_iter):
         s = (a * fb - b * fa) / (fb - fa)
         y, fs, t = corrected(s)
-        if prev is not None and abs(y[n] - prev) <= options.fold_tol * max(1.0, abs(y[n])) or fs == 0.0:
+        # converge on the test function itself: near a turning point lam varies only
+        # quadratically with the chord parameter, the other unknowns linearly
+        if abs(fs) <= 1e-13 or (prev is not None and abs(b - a) <= 1e-13):
             nv = t[:n] / np.linalg.norm(t[:n])
             return FoldPoint(y[:n], float(y[n]), nv, float(abs(y[n] - prev)) if prev is not None else 0.0,
                              "located", evals)

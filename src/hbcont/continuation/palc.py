@@ -229,7 +229,7 @@ def _solve_at(system, x0, lam, opts: ContinuationOptions):
 
 def continue_branch(system, x0, lam0: float, lam_end: float, *, options: ContinuationOptions = ContinuationOptions(),
                     should_stop=None, window=None, tangent_hint=None, ds0=None, on_step=None,
-                    lam_name: str = "lam") -> ContinuationResult:
+                    lam_name: str = "lam", closed: bool = False) -> ContinuationResult:
     """Follow the branch through ``(x0, lam0)`` until lam leaves the window.
 
     The window is ``[lam0, lam_end]`` (or ``window=(lo, hi)``).  Folds (sign
@@ -238,6 +238,8 @@ def continue_branch(system, x0, lam0: float, lam_end: float, *, options: Continu
     corrected onto the window edge exactly.  ``tangent_hint`` and ``ds0``
     restart a stored branch exactly where it stopped (resume).  ``on_step(stepper)``
     is called after every accepted step; ``lam_name`` names the parameter in messages.
+    ``closed=True`` also ends the run when the branch comes back to its start
+    (an isolated closed curve), closing the point list.
     """
     lo, hi = window if window is not None else (min(lam0, lam_end), max(lam0, lam_end))
     direction = 1.0 if lam_end >= lam0 else -1.0
@@ -262,6 +264,7 @@ def continue_branch(system, x0, lam0: float, lam_end: float, *, options: Continu
             break
         if on_step is not None:
             on_step(st)
+
         size = float(np.linalg.norm(st.x))
         if size > options.x_max:
             term = Termination.UNBOUNDED
@@ -294,6 +297,12 @@ def continue_branch(system, x0, lam0: float, lam_end: float, *, options: Continu
         lams.append(st.lam)
         xs.append(st.x)
         ts.append(st.t)
+        if closed and st.counters["steps"] > 5 and st.norm(np.append(xs[0] - st.x, lams[0] - st.lam)) < st.ds:
+            lams.append(lams[0])
+            xs.append(xs[0])
+            ts.append(ts[0])
+            term, msg = Termination.REACHED_END, f"closed curve: back at the start, {lam_name} = {lams[0]:.10g}"
+            break
     else:
         msg = f"used all {options.max_steps} steps at {lam_name} = {st.lam:.10g}; {Termination.MAX_STEPS.advice}"
     counters = dict(st.counters)

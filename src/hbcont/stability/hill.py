@@ -130,11 +130,11 @@ def _centring(V, n, H):
     return np.abs(j @ energy) / total + 1e-3 * (np.abs(j) @ energy) / total
 
 
-def _has_shifted_pair(lam, Omega, tol=1e-7):
+def _has_shifted_pair(lam, Omega, tol=SAME_TOL):
     """True when two picked exponents differ by a multiple of i Omega (possible copies).
 
-    The smallest-|Im| picks are the best-resolved copies, so a tight tolerance
-    suffices; a hit triggers the eigenvector test of :func:`_is_copy`.
+    Truncated copies differ by the truncation error, so the tolerance is loose
+    (``SAME_TOL``); a hit triggers the eigenvector test of :func:`_is_copy`.
     """
     k = np.rint(lam.imag / Omega)
     r = lam - 1j * Omega * k
@@ -178,21 +178,58 @@ def _pick_distinct(lam, V, n, H, Omega, score):
     return np.array(picked, dtype=int)
 
 
-def floquet_exponents(psys: PeriodicLinearSystem, H: int, sorting: str = "imaginary") -> np.ndarray:
-    """The n Floquet exponents (time units of the model), sorted by real part, largest first."""
+def is_half_wave_symmetric(psys: PeriodicLinearSystem, tol: float = 1e-12) -> bool:
+    """True when every periodic coefficient has even harmonics only (h_m = 0 for odd m).
+
+    That is the case for an orbit with odd harmonics only under an odd force
+    law (f' is even): the Hill matrix then decouples into the even- and the
+    odd-harmonic subspaces, which hold copies of the same multipliers.
+    """
+    scale = np.max(np.abs(psys.h)) if psys.h.size else 0.0
+    return psys.h.shape[1] > 1 and np.max(np.abs(psys.h[:, 1::2]), initial=0.0) <= tol * max(scale, 1e-300)
+
+
+@lru_cache(maxsize=64)
+def _odd_rows(H: int, n: int) -> np.ndarray:
+    """Rows of the real Hill matrix that belong to odd harmonics (a_k, b_k with k odd)."""
+    k = np.concatenate([[0], np.repeat(np.arange(1, H + 1), 2)])
+    coef = np.flatnonzero(k % 2 == 1)
+    return (coef[:, None] * n + np.arange(n)[None, :]).ravel()
+
+
+def floquet_exponents(psys: PeriodicLinearSystem, H: int, sorting: str = "imaginary",
+                      symmetric: bool | None = None) -> np.ndarray:
+    """The n Floquet exponents (time units of the model), sorted by real part, largest first.
+
+    ``symmetric`` (default: detected by :func:`is_half_wave_symmetric`) solves
+    only the odd-harmonic block of the Hill matrix (half the size, about an
+    eighth of the eigen-solve's cost), which holds one copy of every exponent
+    (the even block holds the same ones shifted by i Omega, worse truncated).
+    """
     n = psys.n
     M = hill_matrix_real(psys, H)
+    if symmetric is None:
+        symmetric = H >= 1 and is_half_wave_symmetric(psys)
+    rows = _odd_rows(H, n) if symmetric else None
+    Ms = M[np.ix_(rows, rows)] if symmetric else M
+
+    def full_vectors(V):
+        if not symmetric:
+            return _to_complex_vectors(V, n, H)
+        Vf = np.zeros((M.shape[0], V.shape[1]), dtype=complex)
+        Vf[rows] = V
+        return _to_complex_vectors(Vf, n, H)
+
     if sorting == "imaginary":
-        lam = np.linalg.eigvals(M)
+        lam = np.linalg.eigvals(Ms)
         pick = np.argsort(np.abs(lam.imag), kind="stable")[:n]
         if _has_shifted_pair(lam[pick], psys.Omega):
-            lam, V = np.linalg.eig(M)
-            V = _to_complex_vectors(V, n, H)
-            pick = _pick_distinct(lam, V, n, H, psys.Omega, np.abs(lam.imag))
+            lam, V = np.linalg.eig(Ms)
+            pick = _pick_distinct(lam, full_vectors(V), n, H, psys.Omega, np.abs(lam.imag))
     elif sorting == "symmetry":
-        lam, V = np.linalg.eig(M)
-        V = _to_complex_vectors(V, n, H)
-        pick = _pick_distinct(lam, V, n, H, psys.Omega, _centring(V, n, H))
+        lam, V = np.linalg.eig(Ms)
+        Vc = full_vectors(V)
+        pick = _pick_distinct(lam, Vc, n, H, psys.Omega, _centring(Vc, n, H))
     else:
         raise ValueError(f"sorting: {sorting!r} is not allowed; use 'imaginary' or 'symmetry'")
     ex = lam[pick]

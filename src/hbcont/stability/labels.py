@@ -23,6 +23,7 @@ import numpy as np
 
 from ..options import ContinuationOptions, StabilityOptions
 from .hill import floquet_multipliers
+from .monodromy import fastest_frequency, monodromy_multipliers
 
 
 @dataclass
@@ -46,6 +47,12 @@ def point_multipliers(system, x, lam, options: StabilityOptions):
     H = system.harmonics if options.harmonics is None else options.harmonics
     psys = system.variational_system(x, lam, 2 * H)
     Hs = hill_harmonics(system, options, psys.n)
+    method = options.method
+    if method == "auto":
+        resolved = fastest_frequency(psys) <= (Hs + 0.5) * psys.Omega
+        method = "hill" if resolved or system.harmonics < options.monodromy_min_harmonics else "monodromy"
+    if method == "monodromy":
+        return monodromy_multipliers(psys)
     return floquet_multipliers(psys, Hs, options.sorting)
 
 

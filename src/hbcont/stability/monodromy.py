@@ -1,0 +1,98 @@
+"""Monodromy matrix of the variational equations by Gauss–Legendre collocation.
+
+Hill's method needs a copy of every Floquet exponent in its truncated
+spectrum near the fundamental strip |Im lambda| <= Omega/2.  When a natural
+frequency of the linearised system is far above H_s Omega (the ship's hull
+modes and equipment at low encounter frequency, where the superharmonic
+resonances live) that fails.  Integrating ``s' = A(t) s`` over one period
+instead is exact up to the time step, for any Omega.
+
+Method: a fourth-order one-step method on N equal steps.  For a linear system
+each step is a matrix: for the classical Runge–Kutta method, with A at the
+step's start, middle and end,
+
+    M1 = A1, M2 = A2 (I + h/2 M1), M3 = A2 (I + h/2 M2), M4 = A3 (I + h M3),
+    P_k = I + h/6 (M1 + 2 M2 + 2 M3 + M4);
+
+(the two-stage Gauss–Legendre collocation is an A-stable alternative: one
+batched 2n x 2n solve).  All N step matrices are built at once and the
+monodromy ``Phi = P_{N-1} ... P_0`` comes from log2(N) batched products.  N
+is chosen from the fastest natural frequency w_max of the mean system so that
+h w_max <= ``phase_step`` (default 0.25 rad; local error O((h w)^5)).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .periodic import PeriodicLinearSystem
+
+_C = np.array([0.5 - np.sqrt(3.0) / 6.0, 0.5 + np.sqrt(3.0) / 6.0])
+_A = np.array([[0.25, 0.25 - np.sqrt(3.0) / 6.0], [0.25 + np.sqrt(3.0) / 6.0, 0.25]])
+_B = np.array([0.5, 0.5])
+
+
+def mean_matrix(psys: PeriodicLinearSystem) -> np.ndarray:
+    """A0 + sum_j B_j h_j0 R_j^T: the time average of A(t)."""
+    return psys.A0 + np.einsum("j,ja,jb->ab", np.real(psys.h[:, 0]), psys.B, psys.R)
+
+
+def fastest_frequency(psys: PeriodicLinearSystem) -> float:
+    """Largest |Im| of the eigenvalues of the mean system (rad per time unit)."""
+    return float(np.max(np.abs(np.linalg.eigvals(mean_matrix(psys)).imag), initial=0.0))
+
+
+def _steps(psys, phase_step, min_steps):
+    w = fastest_frequency(psys)
+    steps = max(min_steps, int(np.ceil(psys.period * max(w, psys.Omega) / phase_step)))
+    return 1 << int(np.ceil(np.log2(steps)))
+
+
+def _ordered_product(P):
+    """P_{N-1} ... P_1 P_0 of a stack, by pairwise batched products."""
+    while P.shape[0] > 1:
+        if P.shape[0] % 2:
+            P = np.concatenate([P[:-2], (P[-1] @ P[-2])[None]])
+        P = P[1::2] @ P[0::2]
+    return P[0]
+
+
+def monodromy(psys: PeriodicLinearSystem, steps: int | None = None, phase_step: float = 0.25,
+              min_steps: int = 64, method: str = "rk4") -> np.ndarray:
+    """The monodromy matrix Phi(T) of ``s' = A(t) s``, T = 2 pi / Omega.
+
+    ``method="rk4"`` (default): the classical Runge–Kutta step matrix, built for
+    all steps at once by batched products (A at the step ends and midpoints);
+    ``"gauss"``: two-stage Gauss–Legendre collocation (A-stable, one batched
+    solve).  Both are fourth order; the step satisfies h w_max <= phase_step.
+    """
+    n = psys.n
+    steps = steps or _steps(psys, phase_step, min_steps)
+    h = psys.period / steps
+    I = np.eye(n)
+    if method == "rk4":
+        A = psys.matrix(0.5 * h * np.arange(2 * steps + 1))           # ends and midpoints
+        A1, A2, A4 = A[0:-1:2], A[1::2], A[2::2]
+        M1 = A1
+        M2 = A2 + 0.5 * h * (A2 @ M1)
+        M3 = A2 + 0.5 * h * (A2 @ M2)
+        M4 = A4 + h * (A4 @ M3)
+        P = I + (h / 6.0) * (M1 + 2.0 * M2 + 2.0 * M3 + M4)
+        return _ordered_product(P)
+    if method != "gauss":
+        raise ValueError(f"method: {method!r} is not allowed; use 'rk4' or 'gauss'")
+    t0 = h * np.arange(steps)
+    ts = (t0[:, None] + h * _C[None, :]).ravel()
+    A = psys.matrix(ts).reshape(steps, 2, n, n)
+    K = np.empty((steps, 2 * n, 2 * n))
+    K[:, :n, :n] = I - h * _A[0, 0] * A[:, 0]
+    K[:, :n, n:] = -h * _A[0, 1] * A[:, 0]
+    K[:, n:, :n] = -h * _A[1, 0] * A[:, 1]
+    K[:, n:, n:] = I - h * _A[1, 1] * A[:, 1]
+    stages = np.linalg.solve(K, np.concatenate([A[:, 0], A[:, 1]], axis=1))
+    return _ordered_product(I + h * (_B[0] * stages[:, :n] + _B[1] * stages[:, n:]))
+
+
+def monodromy_multipliers(psys: PeriodicLinearSystem, **kwargs) -> np.ndarray:
+    """Eigenvalues of the monodromy matrix, largest modulus first."""
+    mu = np.linalg.eigvals(monodromy(psys, **kwargs))
+    return mu[np.argsort(-np.abs(mu), kind="stable")]
