@@ -79,14 +79,16 @@ class ZeroCrossingQuadrature:
         Supplies H and the sample grid used to bracket the zero crossings.
     law : PowerLaw
     nodes : int
-        Gauss–Jacobi nodes per interval between zero crossings (default 32).
+        Gauss–Jacobi nodes per interval between zero crossings (default
+        ``max(32, 4 H)``: at H = 41, 32 nodes left errors of 1e-4).
     """
 
     newton_iterations = 12  # zero refinement; converges quadratically inside the bracket
 
-    def __init__(self, basis: HarmonicBasis, law, nodes: int = 32):
+    def __init__(self, basis: HarmonicBasis, law, nodes: int | None = None):
         self.basis = basis
         self.law = law
+        nodes = nodes or max(32, 4 * basis.H)
         e = law.exponent
         tau, w = roots_jacobi(nodes, e - 1.0, e - 1.0)
         # weights for integrating g(u) phi directly: w (1 - tau^2)^(1 - e)
@@ -193,7 +195,7 @@ class LinearLaw:
         return h
 
 
-def make_quadrature(basis: HarmonicBasis, law, method: str = "auto", nodes: int = 32):
+def make_quadrature(basis: HarmonicBasis, law, method: str = "auto", nodes: int | None = None):
     """The quadrature for ``law``: exact for linear laws, uniform AFT for other
     polynomial laws, zero-crossing Gauss–Jacobi otherwise.
 

@@ -55,7 +55,7 @@ class MDOFHarmonicBalance:
     """Residual ``R(x, Omega)`` with analytic ``dR/dx`` and ``dR/dOmega``."""
 
     def __init__(self, model: MDOFModel, harmonics: int, *, time_samples: int | None = None,
-                 quadrature: str = "auto", nodes: int = 32):
+                 quadrature: str = "auto", nodes: int | None = None):
         self.model = model
         self.harmonics = int(harmonics)
         self.basis = b = HarmonicBasis(self.harmonics, time_samples or 0)

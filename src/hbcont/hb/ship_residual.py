@@ -40,12 +40,12 @@ class ShipHarmonicBalance:
         zero crossings and carries the uniform AFT.
     quadrature : {"auto", "uniform", "zero-crossing"}
         How power laws are integrated (:func:`hbcont.hb.aft.make_quadrature`).
-    nodes : int
-        Gauss–Jacobi nodes per interval between zero crossings (default 32).
+    nodes : int, optional
+        Gauss–Jacobi nodes per interval between zero crossings (default max(32, 4H)).
     """
 
     def __init__(self, model: ShipModel, harmonics: int, *, time_samples: int | None = None,
-                 quadrature: str = "auto", nodes: int = 32):
+                 quadrature: str = "auto", nodes: int | None = None):
         self.model = model
         self.harmonics = int(harmonics)
         self.basis = HarmonicBasis(self.harmonics, time_samples or 0)

@@ -246,7 +246,7 @@ class ShipODE:
         Z_1 the first harmonic of z, taken as F_1 / Omega^2 from z'' = -f (eq. 10c): z
         itself is the small difference of Delta and the hull motion, which would cost
         digits (the reason the paper introduces eq. 10c), ``P_in`` = <sum_n g_n q_n' / gamma_n>,
-        ``P_a`` = <f Delta'>, ``P_fluid`` = <sum_n (2 xi_n Xi_n / gamma_n) q_n'^2> and
+        ``P_a`` = <f Delta'> (= the damper's <2 eta Delta'|Delta'|^p>: the spring's part vanishes), ``P_fluid`` = <sum_n (2 xi_n Xi_n / gamma_n) q_n'^2> and
         ``balance`` = (P_in - P_a - P_fluid) / |P_in|; powers in units of M a^2 Omega0^3.
         Time averages are sample means (spectrally accurate for periodic samples).
         """
@@ -255,7 +255,8 @@ class ShipODE:
         dq = S[2 + n:]
         loads = self.load(self.forcing(Omega)[:, None], Omega * np.asarray(T)[None, :])
         P_in = _time_mean(np.sum(loads * self._inv_gamma * dq, axis=0))
-        P_a = _time_mean(self.isolator_force(S[0], S[1]) * S[1])
+        # the spring's power averages to zero over a period; leave it out (exact, and no round-off)
+        P_a = _time_mean(2.0 * self.model.eta * _power(S[1], self.model.p) * S[1])
         P_fluid = _time_mean(np.sum(self._diss * dq * dq, axis=0))
         f = self.isolator_force(S[0], S[1])
         F = fourier_coefficients(f, 1)             # z'' = -f  =>  Z_1 = F_1 / Omega^2
@@ -487,7 +488,8 @@ class MDOFODE:
         loads = self.load(self.forcing(Omega)[:, None], Omega * np.asarray(T)[None, :])
         P_in = _time_mean(np.sum(loads * v, axis=0))
         Fd, Fv = self.element_forces(S)
-        P_a = _time_mean(np.sum(Fd * (self._Dd @ v), axis=0) + np.sum(Fv * (self._Dv @ v), axis=0))
+        # displacement elements (springs) have zero mean power over a period; only the velocity ones absorb
+        P_a = _time_mean(np.sum(Fv * (self._Dv @ v), axis=0))
         P_fluid = _time_mean(np.sum(v * (self.model.C @ v), axis=0))
         c = np.atleast_2d(coefficients)
         scale = max(abs(P_in), np.finfo(float).tiny)

@@ -181,7 +181,7 @@ def integrate(fun, t_span, s0, settings: dict, *, kinks=None, t_eval=None, first
         sol = solve_ivp(fun, (t, t_end), s, events=events or None, **opts)
         nfev += sol.nfev
         if te is not None:
-            pieces.append(sol.y)
+            pieces.append(np.asarray(sol.y, dtype=float).reshape(s.size, -1))  # a span may hold no sample
         else:
             amp = np.maximum(amp, np.max(np.abs(sol.y), axis=1))
             if sol.t.size >= 3:
