@@ -95,13 +95,16 @@ class _System:
     def from_coefficients(self, c):
         return self.res.from_coefficients(c)
 
-    def variational_system(self, x, lam, m_max=None):
+    def variational_system(self, x, lam, m_max=None, **kwargs):
         """Linearised equations of motion about solution x (for Hill's method)."""
-        if hasattr(self.res, "variational_system"):
-            return self.res.variational_system(x, lam, m_max)
-        if getattr(self, "_hb", None) is None:  # the paper's closed form: same orbit, general residual
-            self._hb = ShipHarmonicBalance(self.model, self.harmonics)
-        return self._hb.variational_system(self.res.coefficients(x), lam, m_max)
+        res = self.res
+        if not hasattr(res, "variational_system"):  # the paper's closed form: same orbit, general residual
+            if getattr(self, "_hb", None) is None:
+                self._hb = ShipHarmonicBalance(self.model, self.harmonics)
+            res, x = self._hb, self.res.coefficients(x)
+        if isinstance(res, ShipHarmonicBalance):
+            return res.variational_system(x, lam, m_max, **kwargs)
+        return res.variational_system(x, lam, m_max)
 
 
 class ShipSystem(_System):

@@ -233,6 +233,10 @@ class StabilityOptions(_Options):
         consistent with its folds.
     monodromy_min_harmonics : int
         See ``method`` (default 3).
+    mode_cutoff : float or None
+        Ship model: the stability problem keeps the hull modes with
+        Xi_n <= mode_cutoff * max((H + 1) Omega, 1) (default 3; all modes of the
+        paper's 3-mode hull are kept at every Omega); None keeps every mode.
     harmonics : int or None
         Harmonics of the Hill matrix; None (default) uses the H of the
         solution, for which the Hill matrix at s = 0 is the harmonic-balance
@@ -259,6 +263,7 @@ class StabilityOptions(_Options):
 
     method: str = "auto"
     monodromy_min_harmonics: int = 3
+    mode_cutoff: float | None = 3.0
     harmonics: int | None = None
     max_size: int = 96
     sorting: str = "imaginary"
@@ -268,6 +273,8 @@ class StabilityOptions(_Options):
     def __post_init__(self):
         _count("stability.max_size", self.max_size, 2)
         _count("stability.monodromy_min_harmonics", self.monodromy_min_harmonics, 1)
+        if self.mode_cutoff is not None:
+            _positive("stability.mode_cutoff", self.mode_cutoff)
         _check("stability.method", self.method, self.method in ("auto", "hill", "monodromy"),
                'use "auto", "hill" or "monodromy"')
         if self.harmonics is not None:

@@ -159,8 +159,14 @@ class ShipHarmonicBalance:
             yield x
 
     # ------------------------------------------------------------ stability
-    def variational_system(self, x, Omega, m_max: int | None = None):
+    def variational_system(self, x, Omega, m_max: int | None = None, mode_cutoff: float | None = None):
         """Linearised equations of motion about the orbit x (for Hill / Floquet).
+
+        ``mode_cutoff`` keeps only the hull modes with
+        ``Xi_n <= mode_cutoff * max((H + 1) Omega, 1)`` (and always heave and
+        pitch): modes far above every frequency of the orbit and of the isolator
+        respond quasi-statically, cannot change the stability and would make
+        the stability problem grow with the mode count.
 
         State ``s = [Delta, q_0..q_{N-1}, Delta', q_0'..q_{N-1}']`` in time T.
         The equipment row reads ``Delta'' + sum_n W_n q_n'' + f = 0`` and the
@@ -174,17 +180,22 @@ class ShipHarmonicBalance:
         m = self.model
         x = np.asarray(x, dtype=float)
         m_max = 2 * self.harmonics if m_max is None else m_max
-        nm = m.n_modes
+        keep = np.ones(m.n_modes, dtype=bool)
+        if mode_cutoff is not None:
+            keep = m.Xi <= mode_cutoff * max((self.harmonics + 1) * Omega, 1.0)
+            keep[:2] = True
+        Xi, zx, Wc, gam = m.Xi[keep], m.two_zeta_Xi[keep], m.Wc[keep], m.gamma[keep]
+        nm = int(keep.sum())
         nd = nm + 1
         Minv = np.eye(nd)
-        Minv[0, 1:] = -m.Wc
-        K = np.diag(np.concatenate([[0.0], m.Xi ** 2]))
-        C = np.diag(np.concatenate([[0.0], m.two_zeta_Xi]))
+        Minv[0, 1:] = -Wc
+        K = np.diag(np.concatenate([[0.0], Xi ** 2]))
+        C = np.diag(np.concatenate([[0.0], zx]))
         A0 = np.zeros((2 * nd, 2 * nd))
         A0[:nd, nd:] = np.eye(nd)
         A0[nd:, :nd] = -Minv @ K
         A0[nd:, nd:] = -Minv @ C
-        fvec = np.concatenate([[1.0], -m.gamma * m.Wc])
+        fvec = np.concatenate([[1.0], -gam * Wc])
         Bcol = np.zeros(2 * nd)
         Bcol[nd:] = -Minv @ fvec
         R_disp = np.zeros(2 * nd)

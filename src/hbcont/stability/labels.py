@@ -45,7 +45,7 @@ def point_multipliers(system, x, lam, options: StabilityOptions):
         from ..errors import InputError
         raise InputError("stability_options", type(options).__name__, "pass a hbcont.options.StabilityOptions")
     H = system.harmonics if options.harmonics is None else options.harmonics
-    psys = system.variational_system(x, lam, 2 * H)
+    psys = system.variational_system(x, lam, 2 * H, mode_cutoff=options.mode_cutoff)
     Hs = hill_harmonics(system, options, psys.n)
     method = options.method
     if method == "auto":
