@@ -21,7 +21,7 @@ from .models.mdof import duffing, two_dof
 from .models.ship import (EquipmentParameters, IsolatorParameters, ShipModel, ShipParameters,
                           WaveParameters)
 from .options import ContinuationOptions, NewtonOptions, StabilityOptions, SweepOptions
-from .stability.labels import StabilityResult, branch_stability, point_multipliers
+from .stability.labels import StabilityResult, branch_stability, point_multipliers, stack_multipliers
 from .postprocess.power import peak_value, ship_power_flow
 from .solvers.newton import newton
 
@@ -166,7 +166,7 @@ def solve(config, omega: float, *, x0=None, stability: bool = True, name: str = 
         sopts = StabilityOptions()
         mus = [point_multipliers(system, x, omega, sopts) for x in sols]
         b.arrays["stable"] = np.array([np.max(np.abs(m)) <= 1.0 + sopts.tol for m in mus])
-        b.arrays["multipliers"] = np.array(mus)
+        b.arrays["multipliers"] = stack_multipliers(mus)
     return b
 
 
@@ -243,7 +243,7 @@ def sweep(config, direction: str = "up", step: float | None = None, *, name: str
             sopts = stability_options or StabilityOptions()
             mus = [point_multipliers(system, x, w, sopts) for x, w in zip(result.x, result.lam)]
             branch.arrays["stable"] = np.array([np.max(np.abs(m)) <= 1.0 + sopts.tol for m in mus])
-            branch.arrays["multipliers"] = np.array(mus)
+            branch.arrays["multipliers"] = stack_multipliers(mus)
     if raise_on_failure and result.termination.value not in ("reached-end", "user-stop"):
         raise ConvergenceError(result.message, partial=branch)
     return branch
@@ -375,7 +375,7 @@ def _insert_bifurcations(system, lam, xs, stab, fold_idx, sopts):
             new_x.append(b["x"])
             new_stable.append(False)
             mu = point_multipliers(system, b["x"], b["lam"], sopts)
-            new_mu.append(np.pad(mu, (0, mu_cols - mu.size), constant_values=np.nan)[:mu_cols])
+            new_mu.append(np.pad(mu, (0, max(mu_cols - mu.size, 0)), constant_values=np.nan)[:mu_cols])
             k += 1
         new_lam.append(lam[i])
         new_x.append(xs[i])

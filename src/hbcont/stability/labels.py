@@ -56,6 +56,15 @@ def point_multipliers(system, x, lam, options: StabilityOptions):
     return floquet_multipliers(psys, Hs, options.sorting)
 
 
+def stack_multipliers(mus) -> np.ndarray:
+    """Multipliers of several points as one (n, k) array, padded with nan (k may vary along a branch)."""
+    k = max((np.size(m) for m in mus), default=0)
+    out = np.full((len(mus), k), np.nan, dtype=complex)
+    for i, m in enumerate(mus):
+        out[i, :np.size(m)] = m
+    return out
+
+
 def _n_unstable(mu, tol):
     return int(np.count_nonzero(np.abs(mu) > 1.0 + tol))
 
