@@ -83,8 +83,10 @@ def natural_sweep(system, lam_start: float, lam_end: float, *, options: SweepOpt
                 return SweepResult(np.array(lams), np.array(xs).reshape(len(xs), width), np.array(nits, int),
                                    jumps, term, msg, failed)
             res = fresh
-            cause = "newton-failure" if i > 0 else None
-        if i > 0 and cause is None and _is_jump(solve, res.x, xs[-1], lams[-1], options):
+            # a fresh start that is still on the previous point's branch was only a convergence hiccup
+            if i > 0 and _is_jump(solve, res.x, float(lam), xs[-1], lams[-1], options):
+                cause = "newton-failure"
+        elif i > 0 and _is_jump(solve, res.x, float(lam), xs[-1], lams[-1], options):
             cause = "discontinuity"
         if cause is not None:
             jumps.append(SweepJump(i, float(lams[-1]), float(lam), cause))
@@ -116,13 +118,35 @@ def _fresh_start(system, solve, lam, x_prev):
     return best if best is not None else last_failure
 
 
-def _is_jump(solve, x_new, x_old, lam_old, options) -> bool:
-    """True when solution ``x_new`` does not lead back to ``x_old`` at ``lam_old``."""
-    if _same(x_new, x_old, options.same_rtol):
-        return False
-    back = solve(x_new, lam_old)
-    if back.converged:
-        return not _same(back.x, x_old, options.same_rtol)
-    a_new = np.linalg.norm(x_new)
-    a_old = np.linalg.norm(x_old)
-    return abs(a_new - a_old) > options.jump_rtol * max(a_new, a_old)
+def _is_jump(solve, x_new, lam_new, x_old, lam_old, options, depth: int = 6) -> bool:
+    """True when solution ``x_new`` is not on the branch of ``x_old``.
+
+    Connected when Newton at ``lam_old`` started from ``x_new`` returns to
+    ``x_old``.  When it does not (two limbs close to each other near a fold,
+    or a steep single-valued flank where the reverse Newton diverges), the
+    step is halved and each half tested the same way, ``depth`` times, the
+    midpoints reached from the left: only a step with a real change of branch
+    stays disconnected.
+    """
+    return not _connected(solve, x_old, lam_old, x_new, lam_new, options, depth)
+
+
+def _connected(solve, xa, la, xb, lb, options, depth) -> bool:
+    if _same(xa, xb, options.same_rtol):
+        return True
+    back = solve(xb, la)
+    if back.converged and _same(back.x, xa, options.same_rtol):
+        return True
+    if depth == 0:
+        if back.converged:
+            return False
+        a_b, a_a = np.linalg.norm(xb), np.linalg.norm(xa)
+        return abs(a_b - a_a) <= options.jump_rtol * max(a_a, a_b)
+    lm = 0.5 * (la + lb)
+    mid = solve(xa, lm)
+    if not mid.converged:
+        mid = solve(xb, lm)
+        if not mid.converged:
+            return False
+    return (_connected(solve, xa, la, mid.x, lm, options, depth - 1)
+            and _connected(solve, mid.x, lm, xb, lb, options, depth - 1))
