@@ -51,6 +51,15 @@ def apply_harmonic(G: np.ndarray, V: np.ndarray, m: int, nb: int) -> np.ndarray:
     return out.reshape(V.shape)
 
 
+def _evaluate_columns(quad, X):
+    """Force coefficients for each column of X (vectorised for the uniform and linear laws)."""
+    from .aft import LinearLaw, UniformAFT
+
+    if isinstance(quad, (UniformAFT, LinearLaw)):
+        return quad.evaluate(X, jacobian=False)[0]
+    return np.column_stack([quad.evaluate(X[:, j], jacobian=False)[0] for j in range(X.shape[1])])
+
+
 class MDOFHarmonicBalance:
     """Residual ``R(x, Omega)`` with analytic ``dR/dx`` and ``dR/dOmega``."""
 
@@ -84,6 +93,9 @@ class MDOFHarmonicBalance:
         if self._scalar:
             self._mck = (float(model.M[0, 0]), float(model.C[0, 0]), float(model.K[0, 0]))
             self._c2 = (self.Cd[:, 0][:, None] * self.Cd[:, 0][None, :])[None]
+            if self.Cd.shape[0] == 1:
+                self._c2s = float(self.Cd[0, 0] ** 2)
+                self._fc = complex(model.force[0]) / float(self.Cd[0, 0])   # c h f = (c^2 h) f / c
         self._cache_omega = None
         self._var = self._variational_constants()
         self.nfev = 0
@@ -105,6 +117,23 @@ class MDOFHarmonicBalance:
         md, Cd = self.model, self.Cd
         kh = self._kh
         w = kh * Omega
+        if self._scalar and self.m == 1:  # the Duffing-type fast path: everything per coefficient, no 3-D arrays
+            m0, c0, k0 = self._mck
+            c2 = self._c2s
+            with np.errstate(divide="ignore", invalid="ignore"):  # undamped resonance: inf, caught by Newton
+                hc = c2 / (k0 - m0 * w * w + 1j * c0 * w)                    # G_k = c^2 H_k
+                dhc = -hc * hc / c2 * (-2.0 * m0 * kh * w + 1j * c0 * kh)
+                hx = hc[self._kidx]
+                dhx = dhc[self._kidx]
+                self._fast = (hx.real, self._sign * hx.imag, dhx.real, self._sign * dhx.imag)
+                uf = hc[1] * self._fc                                        # Cd H f = c h f, with c^2 h = hc
+                duf = dhc[1] * self._fc
+                e = np.zeros(self.nb)
+                de = np.zeros(self.nb)
+                e[1], e[2], de[1], de[2] = uf.real, -uf.imag, duf.real, -duf.imag
+                self._cache = (hc.reshape(-1, 1, 1), dhc.reshape(-1, 1, 1), e, de, (hc / c2).reshape(-1, 1, 1))
+            self._cache_omega = Omega
+            return self._cache
         if self._scalar:  # one DOF: scalar receptance, no matrix algebra
             m0, c0, k0 = self._mck
             h = 1.0 / (k0 - m0 * w * w + 1j * c0 * w)
@@ -229,18 +258,28 @@ class MDOFHarmonicBalance:
             return
         amps = abs(uf) * np.logspace(-decades / 3, 2 * decades / 3, int(per_decade * decades) + 1)
         g1 = G[1, 0, 0]
+        b = self.basis
 
-        def response(A):
-            x = np.zeros(self.nb)
-            x[1] = A
-            F, _, _ = self.force(x, Omega, jacobian=False)
-            N = complex(F[1], -F[2]) / A
-            return uf / (1.0 + g1 * N)
+        def responses(A):
+            """U(A) for an array of amplitudes: the force of x = A cos(theta), all at once where possible."""
+            A = np.atleast_1d(np.asarray(A, dtype=float))
+            X = np.zeros((self.nb, A.size))
+            X[1] = A
+            F = np.zeros((self.nb, A.size))
+            disp, vel = self._elements[0]
+            for q in disp:
+                F += _evaluate_columns(q, X)
+            for q in vel:
+                F += _evaluate_columns(q, Omega * (b.D @ X))
+            with np.errstate(divide="ignore", invalid="ignore"):
+                N = (F[1] - 1j * F[2]) / A
+                return uf / (1.0 + g1 * N)
 
         from ..solvers.scan import scan_roots
 
-        for A in scan_roots(lambda A: abs(response(A)) - A, amps):
-            U = response(A)
+        values = np.abs(responses(amps)) - amps
+        for A in scan_roots(lambda A: float(abs(responses(A)[0]) - A), amps, values):
+            U = responses(A)[0]
             x = np.zeros(self.n_unknowns)
             x[1], x[2] = U.real, -U.imag
             yield x

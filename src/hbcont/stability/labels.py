@@ -23,7 +23,7 @@ import numpy as np
 
 from ..options import ContinuationOptions, StabilityOptions
 from .hill import floquet_multipliers
-from .monodromy import fastest_frequency, monodromy_multipliers
+from .monodromy import fastest_frequency, mean_matrix, monodromy_multipliers
 
 
 @dataclass
@@ -49,7 +49,9 @@ def point_multipliers(system, x, lam, options: StabilityOptions):
     Hs = hill_harmonics(system, options, psys.n)
     method = options.method
     if method == "auto":
-        resolved = fastest_frequency(psys) <= (Hs + 0.5) * psys.Omega
+        limit = (Hs + 0.5) * psys.Omega
+        # |eigenvalue| <= max row sum (Gershgorin): skip the eigen-solve when that already decides
+        resolved = np.abs(mean_matrix(psys)).sum(axis=1).max() <= limit or fastest_frequency(psys) <= limit
         method = "hill" if resolved or system.harmonics < options.monodromy_min_harmonics else "monodromy"
     if method == "monodromy":
         return monodromy_multipliers(psys)
