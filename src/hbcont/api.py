@@ -21,7 +21,8 @@ from .models.mdof import duffing, two_dof
 from .models.ship import (EquipmentParameters, IsolatorParameters, ShipModel, ShipParameters,
                           WaveParameters)
 from .options import ContinuationOptions, NewtonOptions, StabilityOptions, SweepOptions
-from .stability.labels import StabilityResult, branch_stability, point_multipliers, stack_multipliers
+from .stability.labels import (StabilityResult, branch_stability, point_multipliers, points_multipliers,
+                               stack_multipliers)
 from .postprocess.power import peak_value, ship_power_flow
 from .solvers.newton import newton
 
@@ -164,7 +165,7 @@ def solve(config, omega: float, *, x0=None, stability: bool = True, name: str = 
     b = make_branch(system, [omega] * len(sols), sols, name=name, kind="points", attrs=attrs)
     if stability:
         sopts = StabilityOptions()
-        mus = [point_multipliers(system, x, omega, sopts) for x in sols]
+        mus = points_multipliers(system, sols, [omega] * len(sols), sopts)
         b.arrays["stable"] = np.array([np.max(np.abs(m)) <= 1.0 + sopts.tol for m in mus])
         b.arrays["multipliers"] = stack_multipliers(mus)
     return b
@@ -241,7 +242,7 @@ def sweep(config, direction: str = "up", step: float | None = None, *, name: str
         branch.jumps = _jump_table(result, branch.amplitude)
         if stability:
             sopts = stability_options or StabilityOptions()
-            mus = [point_multipliers(system, x, w, sopts) for x, w in zip(result.x, result.lam)]
+            mus = points_multipliers(system, list(result.x), result.lam, sopts)
             branch.arrays["stable"] = np.array([np.max(np.abs(m)) <= 1.0 + sopts.tol for m in mus])
             branch.arrays["multipliers"] = stack_multipliers(mus)
     if raise_on_failure and result.termination.value not in ("reached-end", "user-stop"):

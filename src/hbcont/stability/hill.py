@@ -116,6 +116,33 @@ def hill_matrix_real(psys: PeriodicLinearSystem, H: int) -> np.ndarray:
     return M.reshape(nb * n, nb * n)
 
 
+def hill_matrices_real(A0, B, R, h, Omega, H: int) -> np.ndarray:
+    """:func:`hill_matrix_real` for a stack of P systems at once, shape (P, n (2H+1), n (2H+1)).
+
+    ``A0`` (P, n, n), ``B`` and ``R`` (P, terms, n), ``h`` (P, terms, >= 2H+1)
+    complex, ``Omega`` (P,).  The same matrix, element for element:
+    ``I x A0 + sum_j T(h_j) x B_j R_j^T - Omega D x I`` (T as in
+    :func:`hill_matrix_real`), built with batched products instead of a loop.
+    """
+    A0, B, R = np.asarray(A0, float), np.asarray(B, float), np.asarray(R, float)
+    h = np.asarray(h)
+    Omega = np.asarray(Omega, dtype=float)
+    if h.shape[-1] < 2 * H + 1:
+        raise ValueError(f"harmonics: {H} needs coefficients up to {2 * H}; the system has {h.shape[-1] - 1}")
+    P, n = A0.shape[0], A0.shape[1]
+    nb = 2 * H + 1
+    Q, Qi, D = _real_basis(H)
+    idx, neg = _toeplitz_index(H)
+    T = h[..., idx]                                                     # (P, terms, nb, nb)
+    T = np.where(neg, np.conj(T), T)
+    T = (Qi @ T @ Q).real
+    M = np.einsum("ptjl,pta,ptc->pjalc", T, B, R)
+    blocks = np.arange(nb)
+    M[:, blocks, :, blocks, :] += A0[None]
+    M -= Omega[:, None, None, None, None] * D[None, :, None, :, None] * np.eye(n)[None, None, :, None, :]
+    return M.reshape(P, nb * n, nb * n)
+
+
 def _to_complex_vectors(V, n, H):
     """Eigenvectors of the real Hill matrix expressed in the complex (j = -H..H) blocks."""
     Q, _, _ = _real_basis(H)
@@ -234,6 +261,60 @@ def floquet_exponents(psys: PeriodicLinearSystem, H: int, sorting: str = "imagin
         raise ValueError(f"sorting: {sorting!r} is not allowed; use 'imaginary' or 'symmetry'")
     ex = lam[pick]
     return ex[np.argsort(-ex.real, kind="stable")]
+
+
+def _shifted_pairs(lam, Omega, tol=SAME_TOL):
+    """:func:`_has_shifted_pair` for each row of a (P, n) stack of picked exponents."""
+    Om = Omega[:, None]
+    k = np.rint(lam.imag / Om)
+    r = lam - 1j * Om * k
+    d = np.abs(r[:, :, None] - r[:, None, :])
+    d[k[:, :, None] == k[:, None, :]] = np.inf
+    return np.any(d <= tol * (np.abs(r)[:, :, None] + Om[:, :, None]), axis=(1, 2))
+
+
+def floquet_exponents_batch(systems, H: int, sorting: str = "imaginary") -> list:
+    """:func:`floquet_exponents` for a list of systems with equal state size and term count.
+
+    The Hill matrices are built and their eigenvalues computed as one stack
+    (no Python loop per point); the picking rule is the same.  A system whose
+    picked exponents contain a possible shifted copy (see
+    :func:`_has_shifted_pair`) goes through :func:`floquet_exponents` (its
+    eigenvector test), as does every system with ``sorting="symmetry"``.
+    """
+    systems = list(systems)
+    if not systems:
+        return []
+    if sorting != "imaginary":
+        return [floquet_exponents(ps, H, sorting) for ps in systems]
+    n = systems[0].n
+    A0 = np.array([ps.A0 for ps in systems])
+    B = np.array([ps.B for ps in systems])
+    R = np.array([ps.R for ps in systems])
+    h = np.array([ps.h for ps in systems])
+    Om = np.array([ps.Omega for ps in systems], dtype=float)
+    M = hill_matrices_real(A0, B, R, h, Om, H)
+    scale = np.max(np.abs(h), axis=(1, 2)) if h.size else np.zeros(len(systems))
+    odd = np.max(np.abs(h[:, :, 1::2]), axis=(1, 2), initial=0.0)
+    symmetric = (h.shape[2] > 1) & (odd <= 1e-12 * np.maximum(scale, 1e-300)) & (H >= 1)
+    out = [None] * len(systems)
+    for flag in (True, False):
+        sel = np.flatnonzero(symmetric == flag)
+        if sel.size == 0:
+            continue
+        Ms = M[sel]
+        if flag:
+            rows = _odd_rows(H, n)
+            Ms = Ms[:, rows[:, None], rows[None, :]]
+        lam = np.linalg.eigvals(Ms)
+        pick = np.argsort(np.abs(lam.imag), axis=1, kind="stable")[:, :n]
+        lp = np.take_along_axis(lam, pick, axis=1)
+        suspect = _shifted_pairs(lp, Om[sel])
+        order = np.argsort(-lp.real, axis=1, kind="stable")
+        ex = np.take_along_axis(lp, order, axis=1)
+        for j, i in enumerate(sel):
+            out[i] = floquet_exponents(systems[i], H, sorting, symmetric=bool(flag)) if suspect[j] else ex[j]
+    return out
 
 
 def floquet_multipliers(psys: PeriodicLinearSystem, H: int, sorting: str = "imaginary") -> np.ndarray:

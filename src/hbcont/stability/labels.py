@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..options import ContinuationOptions, StabilityOptions
-from .hill import floquet_multipliers
+from .hill import floquet_exponents_batch, floquet_multipliers
 from .monodromy import fastest_frequency, mean_matrix, monodromy_multipliers
 
 
@@ -40,20 +40,65 @@ def hill_harmonics(system, options: StabilityOptions, n_states: int) -> int:
     return int(min(H, cap))
 
 
-def point_multipliers(system, x, lam, options: StabilityOptions):
+def _check_options(options):
     if not isinstance(options, StabilityOptions):
         from ..errors import InputError
         raise InputError("stability_options", type(options).__name__, "pass a hbcont.options.StabilityOptions")
+
+
+def _method(system, psys, Hs: int, options: StabilityOptions) -> str:
+    """``options.method``, with "auto" resolved for this point (see :class:`StabilityOptions`)."""
+    method = options.method
+    if method != "auto":
+        return method
+    if system.harmonics < options.monodromy_min_harmonics:
+        return "hill"
+    limit = (Hs + 0.5) * psys.Omega
+    # |eigenvalue| <= max row sum (Gershgorin): skip the eigen-solve when that already decides
+    resolved = np.abs(mean_matrix(psys)).sum(axis=1).max() <= limit or fastest_frequency(psys) <= limit
+    return "hill" if resolved else "monodromy"
+
+
+def points_multipliers(system, xs, lams, options: StabilityOptions, should_stop=None, chunk: int = 128):
+    """Floquet multipliers of many solutions ``(x_i, lam_i)``: a list of arrays, largest modulus first.
+
+    The same numbers as :func:`point_multipliers` point by point; the points
+    solved by Hill's method are grouped by problem size and their Hill matrices
+    built and eigen-solved as stacks of up to ``chunk`` (the Python cost per
+    point is what dominates small systems).  Returns None when ``should_stop()``
+    becomes true (polled at every point).
+    """
+    _check_options(options)
+    H = system.harmonics if options.harmonics is None else options.harmonics
+    out = [None] * len(xs)
+    groups = {}
+    for i, (x, w) in enumerate(zip(xs, lams)):
+        if should_stop is not None and should_stop():
+            return None
+        psys = system.variational_system(x, w, 2 * H, mode_cutoff=options.mode_cutoff)
+        Hs = hill_harmonics(system, options, psys.n)
+        if _method(system, psys, Hs, options) == "monodromy":
+            out[i] = monodromy_multipliers(psys)
+        else:
+            groups.setdefault((psys.n, psys.B.shape[0], Hs), []).append((i, psys))
+    for (_, _, Hs), items in groups.items():
+        for start in range(0, len(items), chunk):
+            part = items[start:start + chunk]
+            if should_stop is not None and should_stop():
+                return None
+            exps = floquet_exponents_batch([ps for _, ps in part], Hs, options.sorting)
+            for (i, ps), ex in zip(part, exps):
+                out[i] = np.exp(ex * ps.period)
+    return out
+
+
+def point_multipliers(system, x, lam, options: StabilityOptions):
+    """Floquet multipliers of one solution (Hill's method or the monodromy matrix, ``options.method``)."""
+    _check_options(options)
     H = system.harmonics if options.harmonics is None else options.harmonics
     psys = system.variational_system(x, lam, 2 * H, mode_cutoff=options.mode_cutoff)
     Hs = hill_harmonics(system, options, psys.n)
-    method = options.method
-    if method == "auto":
-        limit = (Hs + 0.5) * psys.Omega
-        # |eigenvalue| <= max row sum (Gershgorin): skip the eigen-solve when that already decides
-        resolved = np.abs(mean_matrix(psys)).sum(axis=1).max() <= limit or fastest_frequency(psys) <= limit
-        method = "hill" if resolved or system.harmonics < options.monodromy_min_harmonics else "monodromy"
-    if method == "monodromy":
+    if _method(system, psys, Hs, options) == "monodromy":
         return monodromy_multipliers(psys)
     return floquet_multipliers(psys, Hs, options.sorting)
 
@@ -164,11 +209,9 @@ def branch_stability(system, lam, xs, fold_indices=(), options: StabilityOptions
     therefore not reported separately.
     """
     lam = np.asarray(lam, dtype=float)
-    mus = []
-    for x, w in zip(xs, lam):
-        if should_stop is not None and should_stop():
-            return None
-        mus.append(point_multipliers(system, x, w, options))
+    mus = points_multipliers(system, xs, lam, options, should_stop=should_stop)
+    if mus is None:
+        return None
     k = max((m.size for m in mus), default=0)
     M = np.full((len(mus), k), np.nan, dtype=complex)
     for i, m in enumerate(mus):
