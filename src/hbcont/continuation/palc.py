@@ -22,11 +22,21 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.linalg.lapack import dgesv
 
 from ..errors import Termination
 from ..options import ContinuationOptions, NewtonOptions
 from ..solvers.newton import newton
 from .folds import FoldPoint, locate_fold
+
+
+def _solve(A, b):
+    """``A^-1 b`` by LAPACK dgesv (a few microseconds less per call than numpy.linalg.solve for the small
+    bordered systems here); raises ``numpy.linalg.LinAlgError`` when A is singular."""
+    _, _, x, info = dgesv(A, b)
+    if info != 0:
+        raise np.linalg.LinAlgError(f"dgesv: singular matrix (info = {info})")
+    return x
 
 
 class StepFailure(Exception):
@@ -120,7 +130,7 @@ class PALCStepper:
         rhs[n] = 1.0
         self.counters["solves"] += 1
         try:
-            t = np.linalg.solve(A, rhs)
+            t = _solve(A, rhs)
         except np.linalg.LinAlgError:
             raise StepFailure("the tangent system is singular (a branch point or an isolated solution)") from None
         t /= self.norm(t)
@@ -202,13 +212,13 @@ class PALCStepper:
                 if o.corrector == "moore-penrose":
                     A[n] = w * t_cur
                     rhs[n] = 0.0
-                    sol = np.linalg.solve(A, np.column_stack([rhs, np.eye(n + 1)[n]]))
+                    sol = _solve(A, np.column_stack([rhs, np.eye(n + 1)[n]]))
                     dy = sol[:, 0]
                     t_cur = sol[:, 1] / self.norm(sol[:, 1])
                 else:
                     A[n] = wdir
                     rhs[n] = -np.dot(wdir, y - y_pred)
-                    dy = np.linalg.solve(A, rhs)
+                    dy = _solve(A, rhs)
             except np.linalg.LinAlgError:
                 return False, "singular corrector matrix"
             self.counters["solves"] += 1

@@ -93,10 +93,19 @@ class MDOFHarmonicBalance:
         if self._scalar:
             self._mck = (float(model.M[0, 0]), float(model.C[0, 0]), float(model.K[0, 0]))
             self._c2 = (self.Cd[:, 0][:, None] * self.Cd[:, 0][None, :])[None]
-            if self.Cd.shape[0] == 1:
+            if self.Cd.shape[0] == 1:  # per-harmonic receptance constants (see _operator)
+                m0, c0, k0 = self._mck
+                kh = self._kh
                 self._c2s = float(self.Cd[0, 0] ** 2)
                 self._fc = complex(model.force[0]) / float(self.Cd[0, 0])   # c h f = (c^2 h) f / c
+                self._zk = (k0, m0 * kh * kh, 1j * c0 * kh)
         self._cache_omega = None
+        self._op_omega = None
+        # S maps [Re G_0, Im G_0, ..., Re G_H, Im G_H] to the flattened real matrix of x -> G x (m = 1)
+        self._S = np.zeros((b.size * b.size, 2 * (b.H + 1)))
+        for i in range(b.size):
+            self._S[i * b.size + i, 2 * kk[i]] = 1.0
+            self._S[i * b.size + self._swap[i], 2 * kk[i] + 1] += self._sign[i]
         self._var = self._variational_constants()
         self.nfev = 0
 
@@ -117,27 +126,11 @@ class MDOFHarmonicBalance:
         md, Cd = self.model, self.Cd
         kh = self._kh
         w = kh * Omega
-        if self._scalar and self.m == 1:  # the Duffing-type fast path: everything per coefficient, no 3-D arrays
-            m0, c0, k0 = self._mck
-            c2 = self._c2s
-            with np.errstate(divide="ignore", invalid="ignore"):  # undamped resonance: inf, caught by Newton
-                hc = c2 / (k0 - m0 * w * w + 1j * c0 * w)                    # G_k = c^2 H_k
-                dhc = -hc * hc / c2 * (-2.0 * m0 * kh * w + 1j * c0 * kh)
-                hx = hc[self._kidx]
-                dhx = dhc[self._kidx]
-                self._fast = (hx.real, self._sign * hx.imag, dhx.real, self._sign * dhx.imag)
-                uf = hc[1] * self._fc                                        # Cd H f = c h f, with c^2 h = hc
-                duf = dhc[1] * self._fc
-                e = np.zeros(self.nb)
-                de = np.zeros(self.nb)
-                e[1], e[2], de[1], de[2] = uf.real, -uf.imag, duf.real, -duf.imag
-                self._cache = (hc.reshape(-1, 1, 1), dhc.reshape(-1, 1, 1), e, de, (hc / c2).reshape(-1, 1, 1))
-            self._cache_omega = Omega
-            return self._cache
         if self._scalar:  # one DOF: scalar receptance, no matrix algebra
             m0, c0, k0 = self._mck
-            h = 1.0 / (k0 - m0 * w * w + 1j * c0 * w)
-            dh = -h * h * (-2.0 * m0 * kh * w + 1j * c0 * kh)
+            with np.errstate(divide="ignore", invalid="ignore"):  # undamped resonance: inf, caught by the solver
+                h = 1.0 / (k0 - m0 * w * w + 1j * c0 * w)
+                dh = -h * h * (-2.0 * m0 * kh * w + 1j * c0 * kh)
             Hk = h.reshape(-1, 1, 1)
             dH = dh.reshape(-1, 1, 1)
             G = Hk * self._c2
@@ -151,8 +144,9 @@ class MDOFHarmonicBalance:
         e = np.zeros(self.n_unknowns)
         de = np.zeros(self.n_unknowns)
         if self.harmonics >= 1:
-            uf = Cd @ (Hk[1] @ md.force)
-            duf = Cd @ (dH[1] @ md.force)
+            with np.errstate(invalid="ignore"):
+                uf = Cd @ (Hk[1] @ md.force)
+                duf = Cd @ (dH[1] @ md.force)
             idx = np.arange(self.m) * self.nb
             e[idx + 1], e[idx + 2] = uf.real, -uf.imag
             de[idx + 1], de[idx + 2] = duf.real, -duf.imag
@@ -165,6 +159,65 @@ class MDOFHarmonicBalance:
         return self._cache
 
     # ------------------------------------------------------------ nonlinear part
+    def _operator(self, Omega):
+        """One element coordinate (m = 1): the real (2H+1) x (2H+1) matrices of x -> G x and d/dOmega.
+
+        G_k = c^T H_k c acts on (a_k, b_k) as the complex multiplication by G_k,
+        i.e. ``Gm = S [Re G_0, Im G_0, Re G_1, ...]`` with a constant 0/+-1 matrix S;
+        returns ``(Gm, dGm, e, de)`` with the forcing response e (cached per Omega).
+        For one DOF, ``G_k = c^2 / (K - (k Omega)^2 M + i k Omega C)`` is computed
+        harmonic by harmonic in Python complex arithmetic up to H = 4 (cheaper than
+        numpy calls on arrays of H + 1 numbers), with numpy beyond.
+        """
+        if self._op_omega == Omega:
+            return self._op
+        nb = self.nb
+        if self._scalar:
+            m0, c0, k0 = self._mck
+            c2 = self._c2s
+            finite = True
+            if self.harmonics <= 4:
+                g_parts, dg_parts = [], []
+                for k in range(self.harmonics + 1):
+                    w = k * Omega
+                    z = complex(k0 - m0 * w * w, c0 * w)
+                    dz = complex(-2.0 * m0 * k * w, c0 * k)
+                    if z == 0:  # undamped resonance: non-finite, caught by the solver
+                        g = dg = complex(np.inf, np.nan)
+                        finite = False
+                    else:
+                        g = c2 / z
+                        dg = -(g * g) * dz / c2
+                    g_parts += (g.real, g.imag)
+                    dg_parts += (dg.real, dg.imag)
+                V = np.array((g_parts, dg_parts))
+            else:
+                _, mk2, ick = self._zk
+                z = k0 - mk2 * (Omega * Omega) + ick * Omega
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    gk = c2 / z
+                    dgk = (gk * gk) * ((-1.0 / c2) * (ick - (2.0 * Omega) * mk2))
+                V = np.stack((gk, dgk)).view(float)
+                finite = bool(np.isfinite(V).all())
+            e = np.zeros(nb)
+            de = np.zeros(nb)
+            if self.harmonics >= 1:
+                g1, dg1 = complex(V[0, 2], V[0, 3]), complex(V[1, 2], V[1, 3])
+                uf, duf = g1 * self._fc, dg1 * self._fc
+                e[1], e[2], de[1], de[2] = uf.real, -uf.imag, duf.real, -duf.imag
+        else:
+            G, dG, e, de, _ = self._linear(Omega)
+            V = np.stack((G[:, 0, 0], dG[:, 0, 0])).view(float)
+            finite = bool(np.isfinite(V).all())
+        if finite:
+            GG = V @ self._S.T
+        else:
+            with np.errstate(invalid="ignore"):
+                GG = V @ self._S.T
+        self._op = (GG[0].reshape(nb, nb), GG[1].reshape(nb, nb), e, de)
+        self._op_omega = Omega
+        return self._op
+
     def force(self, x, Omega, jacobian: bool = True):
         """Element-force coefficients F (m (2H+1)), block-diagonal dF/dx, dF/dOmega."""
         b = self.basis
@@ -204,31 +257,30 @@ class MDOFHarmonicBalance:
     # ------------------------------------------------------------ protocol
     def residual(self, x, Omega):
         self.nfev += 1
-        G, _, e, _, _ = self._linear(Omega)
         F, _, _ = self.force(x, Omega, jacobian=False)
         if self.m == 1:
-            gr, gi, _, _ = self._fast
-            return np.asarray(x, dtype=float) - e + gr * F + gi * F[self._swap]
+            Gm, _, e, _ = self._operator(Omega)
+            return np.asarray(x, dtype=float) - e + Gm @ F
+        G, _, e, _, _ = self._linear(Omega)
         return np.asarray(x, dtype=float) - e + apply_harmonic(G, F, self.m, self.nb)
 
     def linearize(self, x, Omega, need_lambda: bool = True):
         self.nfev += 1
         x = np.asarray(x, dtype=float)
-        G, dG, e, de, _ = self._linear(Omega)
         F, JF, dF = self.force(x, Omega)
         m, nb = self.m, self.nb
-        if m == 1:  # the cheap path: elementwise products and one row permutation
-            gr, gi, dgr, dgi = self._fast
-            sw = self._swap
-            r = x - e + gr * F + gi * F[sw]
-            J = gr[:, None] * JF + gi[:, None] * JF[sw]
+        if m == 1:  # the cheap path: two small real matrices per Omega
+            Gm, dGm, e, de = self._operator(Omega)
+            r = x - e + Gm @ F
+            J = Gm @ JF
             J += self._I
             if not need_lambda:
                 return r, J, None
-            dr = dgr * F + dgi * F[sw] - de
+            dr = dGm @ F - de
             if self._has_velocity:
-                dr += gr * dF + gi * dF[sw]
+                dr += Gm @ dF
             return r, J, dr
+        G, dG, e, de, _ = self._linear(Omega)
         r = x - e + apply_harmonic(G, F, m, nb)
         J = apply_harmonic(G, JF, m, nb)
         J += self._I
@@ -278,7 +330,9 @@ class MDOFHarmonicBalance:
         from ..solvers.scan import scan_roots
 
         values = np.abs(responses(amps)) - amps
-        for A in scan_roots(lambda A: float(abs(responses(A)[0]) - A), amps, values):
+        # 32 log-space bisections shrink a grid cell (a factor 10^(1/per_decade)) below 1e-10
+        # relative: ample for a Newton start
+        for A in scan_roots(lambda A: float(abs(responses(A)[0]) - A), amps, values, bisect_iterations=32):
             U = responses(A)[0]
             x = np.zeros(self.n_unknowns)
             x[1], x[2] = U.real, -U.imag
