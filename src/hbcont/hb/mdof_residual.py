@@ -330,9 +330,7 @@ class MDOFHarmonicBalance:
         from ..solvers.scan import scan_roots
 
         values = np.abs(responses(amps)) - amps
-        # 32 log-space bisections shrink a grid cell (a factor 10^(1/per_decade)) below 1e-10
-        # relative: ample for a Newton start
-        for A in scan_roots(lambda A: float(abs(responses(A)[0]) - A), amps, values, bisect_iterations=32):
+        for A in scan_roots(lambda A: float(abs(responses(A)[0]) - A), amps, values):
             U = responses(A)[0]
             x = np.zeros(self.n_unknowns)
             x[1], x[2] = U.real, -U.imag

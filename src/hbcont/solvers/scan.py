@@ -7,23 +7,32 @@ comes back without a sign change on the grid; every interior local minimum
 of ``g`` on the grid that does not change sign (a positive minimum or a
 negative maximum) is therefore refined by golden section and, if the
 refined extremum has the other sign, split into two bracketed roots.
+Every bracketed root is refined by Brent's method (scipy.optimize.brentq).
 """
 from __future__ import annotations
 
 import numpy as np
+from scipy.optimize import brentq
 
 GOLDEN = 0.5 * (3.0 - np.sqrt(5.0))
 
 
-def _bisect(f, a, fa, b, iterations):
-    for _ in range(iterations):
-        m = np.sqrt(a * b) if a > 0 and b > 0 else 0.5 * (a + b)
-        fm = f(m)
-        if np.sign(fm) == np.sign(fa):
-            a, fa = m, fm
-        else:
-            b = m
-    return np.sqrt(a * b) if a > 0 and b > 0 else 0.5 * (a + b)
+def _refine(f, a, fa, b, fb):
+    """The root of f in the bracket [a, b] (f(a) f(b) < 0) by Brent's method to machine precision."""
+    if fa == 0.0:
+        return a
+    if fb == 0.0:
+        return b
+    try:
+        return brentq(f, a, b, xtol=1e-300, rtol=4.0 * np.finfo(float).eps, maxiter=200)
+    except ValueError:  # f re-evaluated at an end has lost the sign change (rounding): bisect on the known signs
+        for _ in range(60):
+            m = np.sqrt(a * b) if a > 0 and b > 0 else 0.5 * (a + b)
+            if np.sign(f(m)) == np.sign(fa):
+                a = m
+            else:
+                b = m
+        return 0.5 * (a + b)
 
 
 def _golden_min(f, a, b, iterations):
@@ -46,8 +55,8 @@ def _golden_min(f, a, b, iterations):
     return (np.exp(t) if a > 0 else t), min(fc, fd)
 
 
-def scan_roots(f, grid, values=None, *, bisect_iterations: int = 60, golden_iterations: int = 40) -> list:
-    """Roots of ``f`` on the sorted ``grid`` (positive grids are bisected in log space).
+def scan_roots(f, grid, values=None, *, golden_iterations: int = 40) -> list:
+    """Roots of ``f`` on the sorted ``grid``, each refined by Brent's method inside its grid cell.
 
     ``values`` may hold f on the grid already.  Returns the roots sorted.
     """
@@ -55,7 +64,7 @@ def scan_roots(f, grid, values=None, *, bisect_iterations: int = 60, golden_iter
     v = np.array([f(t) for t in grid]) if values is None else np.asarray(values, dtype=float)
     roots = []
     for i in np.nonzero(np.sign(v[:-1]) * np.sign(v[1:]) < 0)[0]:
-        roots.append(_bisect(f, grid[i], v[i], grid[i + 1], bisect_iterations))
+        roots.append(_refine(f, grid[i], v[i], grid[i + 1], v[i + 1]))
     # a positive local minimum (or a negative local maximum) on the grid may hide a pair of roots
     inner = v[1:-1]
     minima = (inner <= v[:-2]) & (inner <= v[2:]) & (inner > 0)
@@ -65,6 +74,6 @@ def scan_roots(f, grid, values=None, *, bisect_iterations: int = 60, golden_iter
         t_ext, g_ext = _golden_min(lambda t: sign * f(t), grid[i - 1], grid[i + 1], golden_iterations)
         if g_ext < 0:
             f_ext = sign * g_ext
-            roots.append(_bisect(f, grid[i - 1], v[i - 1], t_ext, bisect_iterations))
-            roots.append(_bisect(f, t_ext, f_ext, grid[i + 1], bisect_iterations))
+            roots.append(_refine(f, grid[i - 1], v[i - 1], t_ext, f_ext))
+            roots.append(_refine(f, t_ext, f_ext, grid[i + 1], v[i + 1]))
     return sorted(roots)
