@@ -107,6 +107,12 @@ class _System:
             return res.variational_system(x, lam, m_max, **kwargs)
         return res.variational_system(x, lam, m_max)
 
+    def variational_systems(self, xs, lams, m_max=None, **kwargs) -> list:
+        """:meth:`variational_system` for many solutions (vectorised where the residual provides it)."""
+        if isinstance(self.res, MDOFHarmonicBalance):  # no hull modes, so no mode cutoff
+            return self.res.variational_systems(xs, lams, m_max)
+        return [self.variational_system(x, w, m_max, **kwargs) for x, w in zip(xs, lams)]
+
 
 class ShipSystem(_System):
     """The ship residual (closed form or multi-harmonic) and its power flow."""

@@ -96,3 +96,27 @@ def test_points_multipliers_polls_should_stop():
     system = api.build_system(hbcont.load_config(cfg))
     xs = [system.from_coefficients(c) for c in b.coefficients]
     assert points_multipliers(system, xs, b.omega, StabilityOptions(), should_stop=lambda: True) is None
+
+
+def test_variational_systems_equal_the_single_ones_for_every_element_kind():
+    """Cubic (uniform AFT), power laws (zero-crossing quadrature), linear law, on displacement and velocity."""
+    from hbcont.hb.mdof_residual import MDOFHarmonicBalance
+    from hbcont.models.mdof import Element, MDOFModel
+    from hbcont.models.nonlinear import Cubic, PowerLaw
+
+    M = np.diag([1.0, 2.0])
+    K = np.array([[3.0, -1.0], [-1.0, 1.0]])
+    C = 0.02 * K
+    elements = (Element(Cubic(0.7), (1.0, 0.0)), Element(PowerLaw(0.3, 0.5), (1.0, -1.0)),
+                Element(PowerLaw(0.05, 2.0), (0.0, 1.0), on="velocity"), Element(PowerLaw(0.2, 1.0), (1.0, 0.0)))
+    model = MDOFModel(M=M, C=C, K=K, elements=elements, force=np.array([0.2, 0.0]), name="mixed")
+    hb = MDOFHarmonicBalance(model, 3)
+    rng = np.random.default_rng(3)
+    xs = rng.normal(size=(4, hb.n_unknowns))
+    Om = rng.uniform(0.5, 2.0, size=4)
+    many = hb.variational_systems(xs, Om)
+    for x, w, ps in zip(xs, Om, many):
+        one = hb.variational_system(x, w)
+        assert ps.Omega == one.Omega
+        np.testing.assert_array_equal(ps.A0, one.A0)
+        np.testing.assert_allclose(ps.h, one.h, rtol=1e-12, atol=1e-13)

@@ -19,6 +19,7 @@ thin driver that adds the parameter window, fold handling and stopping.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -118,7 +119,7 @@ class PALCStepper:
 
     def norm(self, v) -> float:
         """Scaled norm of a vector (dx, dlam)."""
-        return float(np.sqrt(np.dot(self._w * v, v)))
+        return math.sqrt(float(np.dot(self._w * v, v)))
 
     def _tangent(self, Jx, Jl, c):
         n = Jx.shape[0]
@@ -192,8 +193,8 @@ class PALCStepper:
         rhs = np.zeros(n + 1)
         for it in range(o.max_iter + 1):
             r, Jx, Jl = self._lin(y[:n], y[n])
-            rmax = float(np.max(np.abs(r)))
-            if not np.isfinite(rmax):
+            rmax = float(np.abs(r).max())
+            if not math.isfinite(rmax):
                 return False, "non-finite residual"
             A[:n, :n] = Jx
             A[:n, n] = Jl
@@ -223,7 +224,7 @@ class PALCStepper:
                 return False, "singular corrector matrix"
             self.counters["solves"] += 1
             size = self.norm(dy)
-            if not np.isfinite(size):
+            if not math.isfinite(size):
                 return False, "non-finite corrector update"
             if last is not None and it >= 2 and size > o.max_contraction * last:
                 return False, f"corrector contraction {size / last:.2f} > {o.max_contraction}"

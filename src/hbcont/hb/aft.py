@@ -69,6 +69,25 @@ class UniformAFT:
             raise ValueError(f"time_samples: N = {b.N} resolves derivative harmonics up to {top}, not {m_max}")
         return np.fft.rfft(self.law.derivative(b.E @ x))[:m_max + 1] / b.N
 
+    def derivative_harmonics_many(self, X, m_max: int) -> np.ndarray:
+        """:meth:`derivative_harmonics` of every column of X (2H+1, P) at once: shape (P, m_max + 1)."""
+        b = self.basis
+        top = self._exact_to if self._exact_to is not None else b.N // 2
+        if m_max > top:
+            raise ValueError(f"time_samples: N = {b.N} resolves derivative harmonics up to {top}, not {m_max}")
+        return (np.fft.rfft(self.law.derivative(b.E @ X), axis=0)[:m_max + 1] / b.N).T
+
+
+def derivative_harmonics_many(quad, X, m_max: int) -> np.ndarray:
+    """``quad.derivative_harmonics`` of every column of X (2H+1, P): shape (P, m_max + 1).
+
+    Vectorised where the quadrature provides it (uniform AFT, linear law), column by column otherwise.
+    """
+    many = getattr(quad, "derivative_harmonics_many", None)
+    if many is not None:
+        return many(X, m_max)
+    return np.array([quad.derivative_harmonics(X[:, j], m_max) for j in range(X.shape[1])]).reshape(-1, m_max + 1)
+
 
 class ZeroCrossingQuadrature:
     """Piecewise Gauss–Jacobi quadrature of a power law between zero crossings.
@@ -192,6 +211,11 @@ class LinearLaw:
     def derivative_harmonics(self, x, m_max: int) -> np.ndarray:
         h = np.zeros(m_max + 1, dtype=complex)
         h[0] = self.coefficient
+        return h
+
+    def derivative_harmonics_many(self, X, m_max: int) -> np.ndarray:
+        h = np.zeros((np.shape(X)[1], m_max + 1), dtype=complex)
+        h[:, 0] = self.coefficient
         return h
 
 

@@ -375,6 +375,27 @@ class MDOFHarmonicBalance:
                 hs.append(vel[i].derivative_harmonics(Omega * (b.D @ xs[j]), m_max))
         return PeriodicLinearSystem(A0, B, R, np.array(hs).reshape(-1, m_max + 1), float(Omega))
 
+    def variational_systems(self, xs, Omegas, m_max: int | None = None) -> list:
+        """:meth:`variational_system` of many orbits, the derivative harmonics computed for all at once."""
+        from ..stability.periodic import PeriodicLinearSystem
+        from .aft import derivative_harmonics_many
+
+        b = self.basis
+        m_max = 2 * self.harmonics if m_max is None else m_max
+        A0, B, R, which = self._var
+        Om = np.asarray(Omegas, dtype=float)
+        X = np.asarray(xs, dtype=float).reshape(len(Om), self.m, self.nb)
+        hs = []
+        for j, kind, i in which:
+            disp, vel = self._elements[j]
+            Xj = X[:, j, :].T                                                   # (nb, P)
+            if kind == "d":
+                hs.append(derivative_harmonics_many(disp[i], Xj, m_max))
+            else:
+                hs.append(derivative_harmonics_many(vel[i], (b.D @ Xj) * Om, m_max))
+        h = np.stack(hs, axis=1) if hs else np.zeros((len(Om), 0, m_max + 1), dtype=complex)
+        return [PeriodicLinearSystem(A0, B, R, h[p], float(Om[p])) for p in range(len(Om))]
+
     # ------------------------------------------------------------ results
     def to_harmonics(self, x, Omega):
         """Complex harmonics of the element coordinates and forces, each (m, H+1)."""

@@ -72,10 +72,13 @@ def points_multipliers(system, xs, lams, options: StabilityOptions, should_stop=
     H = system.harmonics if options.harmonics is None else options.harmonics
     out = [None] * len(xs)
     groups = {}
+    many = getattr(system, "variational_systems", None)
+    systems = many(xs, lams, 2 * H, mode_cutoff=options.mode_cutoff) if many is not None and len(xs) else None
     for i, (x, w) in enumerate(zip(xs, lams)):
         if should_stop is not None and should_stop():
             return None
-        psys = system.variational_system(x, w, 2 * H, mode_cutoff=options.mode_cutoff)
+        psys = systems[i] if systems is not None else system.variational_system(x, w, 2 * H,
+                                                                                mode_cutoff=options.mode_cutoff)
         Hs = hill_harmonics(system, options, psys.n)
         if _method(system, psys, Hs, options) == "monodromy":
             out[i] = monodromy_multipliers(psys)
