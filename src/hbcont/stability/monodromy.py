@@ -43,8 +43,7 @@ def fastest_frequency(psys: PeriodicLinearSystem) -> float:
 
 def _steps(psys, phase_step, min_steps):
     w = fastest_frequency(psys)
-    steps = max(min_steps, int(np.ceil(psys.period * max(w, psys.Omega) / phase_step)))
-    return 1 << int(np.ceil(np.log2(steps)))
+    return max(min_steps, int(np.ceil(psys.period * max(w, psys.Omega) / phase_step)))
 
 
 def _ordered_product(P):
