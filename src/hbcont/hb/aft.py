@@ -102,7 +102,7 @@ class ZeroCrossingQuadrature:
         ``max(32, 4 H)``: at H = 41, 32 nodes left errors of 1e-4).
     """
 
-    newton_iterations = 12  # zero refinement; converges quadratically inside the bracket
+    newton_iterations = 40  # zero refinement (safeguarded Newton): quadratic inside the bracket, bisection outside
 
     def __init__(self, basis: HarmonicBasis, law, nodes: int | None = None):
         self.basis = basis
@@ -131,13 +131,22 @@ class ZeroCrossingQuadrature:
         ua, ub = u[i], u[(i + 1) % b.N]
         lo = self._grid[i]
         t = lo + self._h * ua / (ua - ub)
-        dx = b.D @ x
+        xd = np.column_stack([x, b.D @ x])
+        a, c = lo.copy(), lo + self._h           # bracket: u(a) has the sign of ua, u(c) the other
+        pos_a = ua > 0
         for _ in range(self.newton_iterations):
-            S = b.synthesis(t)
-            step = (S @ x) / (S @ dx)
-            t_new = np.clip(t - step, lo, lo + self._h)
-            # quadratic convergence: once a step is below 1e-12 the remaining error is ~1e-24
-            done = np.max(np.abs(t_new - t)) < 1e-12
+            ud = b.synthesis(t) @ xd
+            same = (ud[:, 0] > 0) == pos_a
+            a = np.where(same, t, a)
+            c = np.where(same, c, t)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                t_new = t - ud[:, 0] / ud[:, 1]
+            # safeguarded Newton: a step that leaves the bracket is replaced by bisection
+            out = ~((t_new >= a) & (t_new <= c))   # (nan steps too)
+            t_new = np.where(out, 0.5 * (a + c), t_new)
+            # quadratic convergence: the error after a Newton step s is about |u''/(2u')| s^2 <= H s^2,
+            # so a step below 1e-8 / sqrt(H) leaves an error near 1e-16
+            done = not out.any() and np.abs(t_new - t).max() < 1e-8 / max(1.0, b.H) ** 0.5
             t = t_new
             if done:
                 break
