@@ -452,7 +452,9 @@ def trace(config, *, harmonics: int | None = None, omega_min: float | None = Non
     opts = _continuation_options(options, a)
     lam0, lam1 = (a["omega_min"], a["omega_max"]) if direction == "up" else (a["omega_max"], a["omega_min"])
     result = _start_and_continue(system, lam0, lam1, opts, should_stop)
-    if result.termination in (Termination.LEFT_WINDOW, Termination.REACHED_END) and pieces:
+    if pieces and (result.termination in (Termination.LEFT_WINDOW, Termination.REACHED_END)
+                   or (result.termination is Termination.DS_BELOW_MIN and len(result.lam))):
+        # a branch stopped inside the window: the rest of the window is traced from its other end
         result = _add_other_pieces(system, result, lam0, lam1, opts, should_stop)
     if isolas and result.termination.success:
         result = _add_isolas(system, result, lam0, lam1, opts, should_stop, isolas if isolas > 1 else 120)
@@ -462,10 +464,29 @@ def trace(config, *, harmonics: int | None = None, omega_min: float | None = Non
     return _check_result(branch, raise_on_failure)
 
 
+def _grazing_note(system, x, lam) -> str:
+    """Why a step size collapsed, when the residual knows: a non-smooth law grazing zero at the last point."""
+    graze = getattr(system.res, "grazing", None)
+    found = graze(x, lam) if graze is not None else []
+    if not found:
+        return ""
+    return (f"; at the last point (Omega = {lam:.10g}) {'; '.join(found)}: a force law with exponent below 1 is not "
+            f"differentiable where a zero pair is born, so Newton cannot cross this grazing point (a property of "
+            f"the model, not of the step size); the rest of the window is traced from its other end.")
+
+
+def _continue(system, x0, lam0, lam1, opts, should_stop) -> ContinuationResult:
+    """:func:`continue_branch` in Omega; a collapsed step size is explained where the residual can (grazing)."""
+    result = continue_branch(system, x0, lam0, lam1, options=opts, should_stop=should_stop, lam_name="Omega")
+    if result.termination in (Termination.DS_BELOW_MIN, Termination.MAX_STEPS) and len(result.lam):
+        result.message += _grazing_note(system, result.x[-1], result.lam[-1])
+    return result
+
+
 def _start_and_continue(system, lam0, lam1, opts, should_stop):
     result = None
     for x0 in system.candidate_starts(lam0):
-        result = continue_branch(system, x0, lam0, lam1, options=opts, should_stop=should_stop, lam_name="Omega")
+        result = _continue(system, x0, lam0, lam1, opts, should_stop)
         if result.termination is not Termination.START_FAILED:
             break
     return result
@@ -482,8 +503,7 @@ def _add_other_pieces(system, first, lam0, lam1, opts, should_stop, max_pieces: 
                          residual=lambda z: system.residual(z, edge))
             if not sol.converged or any(_has_point(p, sol.x, edge) for p in pieces):
                 continue
-            piece = continue_branch(system, sol.x, edge, other, options=opts, should_stop=should_stop,
-                                    lam_name="Omega")
+            piece = _continue(system, sol.x, edge, other, opts, should_stop)
             if len(piece.lam) > 1:
                 pieces.append(piece)
     return pieces[0] if len(pieces) == 1 else _join_pieces(pieces)

@@ -35,3 +35,41 @@ def test_newton_leaving_its_bracket_falls_back_to_bisection():
     assert t.size == fine.size
     np.testing.assert_allclose(t, fine, atol=4e-6)
     assert np.abs(b.synthesis(t) @ x).max() < 1e-13
+
+
+@pytest.mark.parametrize("H", [1, 4])
+def test_a_pair_of_zeros_inside_one_grid_cell_is_found(H):
+    """u = 1 - cos(theta - theta_c) - delta: two zeros theta_c +- acos(1 - delta), both between two samples."""
+    b = HarmonicBasis(H, 0)
+    q = ZeroCrossingQuadrature(b, PowerLaw(1.0, 0.5))
+    h = 2.0 * np.pi / b.N
+    tc = 5 * h + 0.5 * h
+    delta = 0.25 * (1.0 - np.cos(0.25 * h))
+    x = np.zeros(b.size)
+    x[0] = 1.0 - delta
+    x[1], x[2] = -np.cos(tc), -np.sin(tc)
+    grid = b.E @ x
+    assert np.all(grid >= 0)  # the grid alone sees no sign change
+    t = q.zeros(x)
+    half = np.arccos(1.0 - delta)
+    np.testing.assert_allclose(t, [tc - half, tc + half], rtol=0, atol=1e-12)
+    # and the force integrates |u|^(-1/2) u across the dip: compare with a fine-grid reference
+    F, _ = q.evaluate(x, jacobian=False)
+    th = (np.arange(2_000_000) + 0.5) * (2 * np.pi / 2_000_000)
+    u = b.synthesis(th) @ x
+    Fref = (b.synthesis(th) * (np.sign(u) * np.abs(u) ** 0.5)[:, None]).mean(axis=0) * np.where(
+        np.arange(b.size) == 0, 1.0, 2.0)
+    np.testing.assert_allclose(F, Fref, atol=1e-6)
+
+
+def test_grazing_margin_measures_how_close_an_extremum_comes_to_zero():
+    from hbcont.hb.aft import grazing_margin
+
+    b = HarmonicBasis(3, 0)
+    for eps in (1e-2, 1e-5, 1e-8):
+        x = np.zeros(b.size)
+        x[0], x[1] = 1.0 + eps, 1.0          # u = 1 + eps + cos: minimum eps at theta = pi, maximum 2 + eps
+        assert grazing_margin(b, x) == pytest.approx(eps / (2.0 + eps), rel=1e-6)
+    x = np.zeros(b.size)
+    x[1] = 1.0                                # a pure cosine: extrema at +-1
+    assert grazing_margin(b, x) == pytest.approx(1.0)

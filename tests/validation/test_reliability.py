@@ -1018,3 +1018,23 @@ def test_model_building_blocks_reject_bad_values():
         MDOFModel(**{**ok, "elements": (Element(Cubic(1.0), (1.0,)),)})
     with pytest.raises(InputError, match="M"):
         MDOFModel(**{**ok, "M": np.full((2, 2), np.nan)})
+
+
+def test_a_grazing_point_of_a_q_below_1_spring_is_named_and_the_window_is_traced_from_both_ends():
+    """Paper ship, q = 0.5, H = 7: near Omega = 1.08 the relative displacement grazes zero, where the
+    residual is not differentiable; the run says so and traces the rest of the window from Omega_max."""
+    from hbcont.hb.aft import grazing_margin
+
+    import hbcont.api
+
+    cfg = hbcont.load_config(PAPER_TOML).set_value("isolator.q", 0.5).with_overrides(harmonics=7)
+    b = hbcont.trace(cfg, raise_on_failure=False, stability=False)
+    assert b.termination == "ds-below-min"
+    assert "grazes zero" in b.attrs["message"]
+    assert b.omega.min() == pytest.approx(0.05) and b.omega.max() == pytest.approx(3.0)
+    starts = list(b.piece_starts())
+    assert len(starts) >= 2
+    first_end = starts[1] - 1
+    system = hbcont.api.build_system(cfg)
+    x = system.from_coefficients(b.coefficients[first_end])
+    assert grazing_margin(system.res.basis, x) < 1e-4

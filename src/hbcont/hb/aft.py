@@ -117,40 +117,70 @@ class ZeroCrossingQuadrature:
         self._grid = basis.theta
         self._h = 2.0 * np.pi / basis.N
 
-    def zeros(self, x) -> np.ndarray:
-        """Sorted zero crossings of u in [0, 2pi) (simple zeros bracketed on the grid)."""
+    def _refine(self, coef, dcoef, a, c, pos_a, t):
+        """Roots of g = S(theta) coef in the brackets [a, c] (g(a) > 0 where pos_a), derivative S dcoef.
+
+        Safeguarded Newton: a step that leaves the bracket is replaced by bisection.
+        """
         b = self.basis
-        u = b.E @ x
-        pos = u > 0
-        change = pos[1:] != pos[:-1]
-        i = np.flatnonzero(change)
-        if pos[-1] != pos[0]:
-            i = np.append(i, b.N - 1)
-        if i.size == 0:
-            return i.astype(float)
-        ua, ub = u[i], u[(i + 1) % b.N]
-        lo = self._grid[i]
-        t = lo + self._h * ua / (ua - ub)
-        xd = np.column_stack([x, b.D @ x])
-        a, c = lo.copy(), lo + self._h           # bracket: u(a) has the sign of ua, u(c) the other
-        pos_a = ua > 0
+        cd = np.column_stack([coef, dcoef])
         for _ in range(self.newton_iterations):
-            ud = b.synthesis(t) @ xd
-            same = (ud[:, 0] > 0) == pos_a
+            g = b.synthesis(t) @ cd
+            same = (g[:, 0] > 0) == pos_a
             a = np.where(same, t, a)
             c = np.where(same, c, t)
             with np.errstate(divide="ignore", invalid="ignore"):
-                t_new = t - ud[:, 0] / ud[:, 1]
-            # safeguarded Newton: a step that leaves the bracket is replaced by bisection
+                t_new = t - g[:, 0] / g[:, 1]
             out = ~((t_new >= a) & (t_new <= c))   # (nan steps too)
             t_new = np.where(out, 0.5 * (a + c), t_new)
-            # quadratic convergence: the error after a Newton step s is about |u''/(2u')| s^2 <= H s^2,
+            # quadratic convergence: the error after a Newton step s is about |g''/(2g')| s^2 <= H s^2,
             # so a step below 1e-8 / sqrt(H) leaves an error near 1e-16
             done = not out.any() and np.abs(t_new - t).max() < 1e-8 / max(1.0, b.H) ** 0.5
             t = t_new
             if done:
                 break
         return t
+
+    def zeros(self, x) -> np.ndarray:
+        """Sorted zero crossings of u in [0, 2pi).
+
+        Simple zeros are bracketed by sign changes on the grid.  A pair of zeros
+        inside one grid cell (u dips through zero between two samples of equal
+        sign, as when a pair is born at a tangency) is found from the extremum
+        of u inside the cell: a cell where u' changes sign and |u| at its ends
+        is within the bound max|u''| h^2 / 2 of zero has its extremum located
+        (root of u'), and if u there has the other sign, the cell holds two
+        brackets.  Missing such a pair would integrate |u|^(e-1) across its
+        singularities and make the residual jump as the pair appears.
+        """
+        b = self.basis
+        h = self._h
+        u = b.E @ x
+        pos = u > 0
+        un = np.roll(u, -1)
+        cells = np.flatnonzero(pos != (un > 0))
+        lo = self._grid[cells]
+        a, c, pos_a = lo, lo + h, pos[cells]
+        t0 = lo + h * u[cells] / (u[cells] - un[cells])
+        dx = b.D @ x
+        v = b.E @ dx                                     # u' on the grid
+        M2 = float((b.k * b.k) @ np.abs(x))              # |u''| <= sum k^2 |x_k|
+        hidden = np.flatnonzero((pos == (un > 0)) & ((v > 0) != (np.roll(v, -1) > 0))
+                                & (np.minimum(np.abs(u), np.abs(un)) <= 0.5 * M2 * h * h))
+        if hidden.size:
+            hlo = self._grid[hidden]
+            te = self._refine(dx, b.D @ dx, hlo, hlo + h, v[hidden] > 0, hlo + 0.5 * h)
+            ue = b.synthesis(te) @ x
+            split = ue * u[hidden] < 0
+            if split.any():
+                hlo, te, hpos = hlo[split], te[split], pos[hidden][split]
+                a = np.concatenate([a, hlo, te])
+                c = np.concatenate([c, te, hlo + h])
+                pos_a = np.concatenate([pos_a, hpos, ~hpos])
+                t0 = np.concatenate([t0, 0.5 * (hlo + te), 0.5 * (te + hlo + h)])
+        if a.size == 0:
+            return a.astype(float)
+        return np.sort(self._refine(x, dx, a, c, pos_a, t0))
 
     def evaluate(self, x, jacobian: bool = True):
         x = np.asarray(x, dtype=float)
@@ -226,6 +256,24 @@ class LinearLaw:
         h = np.zeros((np.shape(X)[1], m_max + 1), dtype=complex)
         h[:, 0] = self.coefficient
         return h
+
+
+def grazing_margin(basis: HarmonicBasis, x, samples: int = 8192) -> float:
+    """Smallest |local extremum| of u(theta) = S(theta) x relative to max |u| (inf without extrema).
+
+    Near zero the orbit grazes u = 0: a zero pair is about to be born or to
+    vanish.  For a power law with exponent e < 1 the residual is not
+    differentiable there (the Jacobian diverges like log(1/margin)), which is
+    where Newton-based continuation can stall.  A diagnostic (fine sampling), not a hot-path routine.
+    """
+    th = 2.0 * np.pi * np.arange(samples) / samples
+    u = basis.synthesis(th) @ np.asarray(x, dtype=float)
+    top = float(np.max(np.abs(u)))
+    if top == 0.0:
+        return np.inf
+    du = np.roll(u, -1) - u
+    ext = np.flatnonzero(np.sign(du) != np.sign(np.roll(du, 1)))
+    return float(np.min(np.abs(u[ext])) / top) if ext.size else np.inf
 
 
 def make_quadrature(basis: HarmonicBasis, law, method: str = "auto", nodes: int | None = None):

@@ -396,6 +396,24 @@ class MDOFHarmonicBalance:
         h = np.stack(hs, axis=1) if hs else np.zeros((len(Om), 0, m_max + 1), dtype=complex)
         return [PeriodicLinearSystem(A0, B, R, h[p], float(Om[p])) for p in range(len(Om))]
 
+    def grazing(self, x, Omega, threshold: float = 1e-4) -> list:
+        """Descriptions of the non-smooth elements (power laws, exponent < 1) whose signal grazes zero at x."""
+        from .aft import grazing_margin
+
+        b = self.basis
+        xs = np.asarray(x, dtype=float).reshape(self.m, self.nb)
+        out = []
+        for j, (disp, vel) in enumerate(self._elements):
+            for kind, quads, signal in (("displacement", disp, xs[j]), ("velocity", vel, Omega * (b.D @ xs[j]))):
+                for q in quads:
+                    e = getattr(q.law, "exponent", 1.0)
+                    if e < 1.0:
+                        m = grazing_margin(b, signal)
+                        if m < threshold:
+                            out.append(f"the power law (exponent {e:g}) on element coordinate {j} ({kind}) grazes "
+                                       f"zero (an extremum at {m:.1e} of its maximum)")
+        return out
+
     # ------------------------------------------------------------ results
     def to_harmonics(self, x, Omega):
         """Complex harmonics of the element coordinates and forces, each (m, H+1)."""

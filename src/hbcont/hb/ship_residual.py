@@ -207,6 +207,21 @@ class ShipHarmonicBalance:
         return PeriodicLinearSystem(A0, np.array([Bcol, Bcol]), np.array([R_disp, R_vel]), np.array([hk, hc]),
                                     float(Omega))
 
+    def grazing(self, x, Omega, threshold: float = 1e-4) -> list:
+        """Descriptions of the non-smooth isolator laws (exponent < 1) whose signal grazes zero at x."""
+        from .aft import grazing_margin
+
+        out = []
+        for name, e, signal in (("spring (q = %g)", self.model.q, x), ("damper (p = %g)", self.model.p,
+                                                                        Omega * (self.basis.D @ x))):
+            if e < 1.0:
+                m = grazing_margin(self.basis, signal)
+                if m < threshold:
+                    what = "relative displacement" if "spring" in name else "relative velocity"
+                    out.append(f"the isolator {name % e}: its {what} grazes zero (an extremum at "
+                               f"{m:.1e} of its maximum)")
+        return out
+
     # ------------------------------------------------------------ results
     def to_harmonics(self, x, Omega):
         """Complex harmonics (Delta_k, F_k), k = 0..H."""
