@@ -74,11 +74,18 @@ def natural_sweep(system, lam_start: float, lam_end: float, *, options: SweepOpt
         cause = None
         if not res.converged:
             failed += 1
-            fresh = _fresh_start(system, solve, lam, x_prev)
+            fresh, tried = _fresh_start(system, solve, lam, x_prev)
             if not fresh.converged:
                 term = Termination.START_FAILED if i == 0 else Termination.NEWTON_FAILED
+                what = "the linear start" if tried == 1 else f"{tried} fresh starts (the linear response and " \
+                                                             f"the first-harmonic amplitude scan)"
                 msg = (f"Newton failed at Omega = {lam:.6g} from the previous point ({res.message}) "
-                       f"and from the linear start ({fresh.message}); {term.advice}")
+                       f"and from {what} ({fresh.message}); {term.advice}")
+                if i > 0:
+                    msg += (f". The previous point (Omega = {lams[-1]:.6g}) may be next to a fold whose other "
+                            f"side has no periodic solution within reach (a subharmonic or quasi-periodic "
+                            f"attractor, or a solution far from every start): trace the branch by continuation, "
+                            f"or run a time-domain ramp to see where the physical jump goes")
                 width = np.size(x_prev)
                 return SweepResult(np.array(lams), np.array(xs).reshape(len(xs), width), np.array(nits, int),
                                    jumps, term, msg, failed)
@@ -104,18 +111,22 @@ def natural_sweep(system, lam_start: float, lam_end: float, *, options: SweepOpt
 def _fresh_start(system, solve, lam, x_prev):
     """Solve from the system's candidate starts; keep the solution nearest ``x_prev``.
 
+    Returns the Newton result and the number of starts tried.
+
     ``system.candidate_starts(lam)`` (optional) lists starts; the default is
     ``[system.initial_guess(lam)]``.
     """
     starts = system.candidate_starts(lam) if hasattr(system, "candidate_starts") else [system.initial_guess(lam)]
     best = None
+    tried = 0
     for x0 in starts:
+        tried += 1
         r = solve(x0, lam)
         if r.converged and (best is None or np.linalg.norm(r.x - x_prev) < np.linalg.norm(best.x - x_prev)):
             best = r
         elif best is None:
             last_failure = r
-    return best if best is not None else last_failure
+    return (best if best is not None else last_failure), tried
 
 
 def _is_jump(solve, x_new, lam_new, x_old, lam_old, options, depth: int = 6) -> bool:
