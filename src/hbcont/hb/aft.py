@@ -116,26 +116,41 @@ class ZeroCrossingQuadrature:
         self._scale = _projection_scale(basis.H)
         self._grid = basis.theta
         self._h = 2.0 * np.pi / basis.N
+        self._next = (np.arange(basis.N) + 1) % basis.N
+        self._k2 = (basis.k * basis.k).astype(float)
 
     def _refine(self, coef, dcoef, a, c, pos_a, t):
         """Roots of g = S(theta) coef in the brackets [a, c] (g(a) > 0 where pos_a), derivative S dcoef.
 
-        Safeguarded Newton: a step that leaves the bracket is replaced by bisection.
+        Newton while every step stays inside its bracket (the usual case: a simple
+        root, a good start); from the first step that leaves it on, safeguarded
+        Newton (the bracket shrinks with each iterate; a step outside it is
+        replaced by bisection).
         """
         b = self.basis
         cd = np.column_stack([coef, dcoef])
+        # quadratic convergence: the error after a Newton step s is about |g''/(2g')| s^2 <= H s^2,
+        # so a step below 1e-8 / sqrt(H) leaves an error near 1e-16
+        tol = 1e-8 / max(1.0, b.H) ** 0.5
+        guarded = False
         for _ in range(self.newton_iterations):
             g = b.synthesis(t) @ cd
-            same = (g[:, 0] > 0) == pos_a
-            a = np.where(same, t, a)
-            c = np.where(same, c, t)
+            if guarded:
+                same = (g[:, 0] > 0) == pos_a
+                a = np.where(same, t, a)
+                c = np.where(same, c, t)
             with np.errstate(divide="ignore", invalid="ignore"):
                 t_new = t - g[:, 0] / g[:, 1]
-            out = ~((t_new >= a) & (t_new <= c))   # (nan steps too)
-            t_new = np.where(out, 0.5 * (a + c), t_new)
-            # quadratic convergence: the error after a Newton step s is about |g''/(2g')| s^2 <= H s^2,
-            # so a step below 1e-8 / sqrt(H) leaves an error near 1e-16
-            done = not out.any() and np.abs(t_new - t).max() < 1e-8 / max(1.0, b.H) ** 0.5
+            inside = (t_new >= a) & (t_new <= c)     # (false for nan steps too)
+            if not inside.all():
+                if not guarded:                      # bracket from here on
+                    guarded = True
+                    same = (g[:, 0] > 0) == pos_a
+                    a = np.where(same, t, a)
+                    c = np.where(same, c, t)
+                    inside = (t_new >= a) & (t_new <= c)
+                t_new = np.where(inside, t_new, 0.5 * (a + c))
+            done = inside.all() and np.abs(t_new - t).max() < tol
             t = t_new
             if done:
                 break
@@ -155,18 +170,22 @@ class ZeroCrossingQuadrature:
         """
         b = self.basis
         h = self._h
+        nxt = self._next
         u = b.E @ x
         pos = u > 0
-        un = np.roll(u, -1)
-        cells = np.flatnonzero(pos != (un > 0))
+        un = u[nxt]
+        posn = pos[nxt]
+        cells = np.flatnonzero(pos != posn)
         lo = self._grid[cells]
         a, c, pos_a = lo, lo + h, pos[cells]
         t0 = lo + h * u[cells] / (u[cells] - un[cells])
         dx = b.D @ x
         v = b.E @ dx                                     # u' on the grid
-        M2 = float((b.k * b.k) @ np.abs(x))              # |u''| <= sum k^2 |x_k|
-        hidden = np.flatnonzero((pos == (un > 0)) & ((v > 0) != (np.roll(v, -1) > 0))
-                                & (np.minimum(np.abs(u), np.abs(un)) <= 0.5 * M2 * h * h))
+        vpos = v > 0
+        hidden = np.flatnonzero((pos == posn) & (vpos != vpos[nxt]))
+        if hidden.size:                                  # |u''| <= sum k^2 |x_k|: can u reach zero in the cell?
+            bound = 0.5 * float(self._k2 @ np.abs(x)) * h * h
+            hidden = hidden[np.minimum(np.abs(u[hidden]), np.abs(un[hidden])) <= bound]
         if hidden.size:
             hlo = self._grid[hidden]
             te = self._refine(dx, b.D @ dx, hlo, hlo + h, v[hidden] > 0, hlo + 0.5 * h)
