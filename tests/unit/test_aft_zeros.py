@@ -7,13 +7,18 @@ from hbcont.hb.basis import HarmonicBasis
 from hbcont.models.nonlinear import PowerLaw
 
 
+def random_orbits(H, count):
+    """The quadrature for u|u| at H, and ``count`` random coefficient vectors with decaying harmonics."""
+    b = HarmonicBasis(H, 0)
+    rng = np.random.default_rng(H)
+    xs = [rng.normal(size=b.size) / np.arange(1, b.size + 1) for _ in range(count)]
+    return b, ZeroCrossingQuadrature(b, PowerLaw(1.0, 2.0)), xs
+
+
 @pytest.mark.parametrize("H", [1, 3, 7, 20])
 def test_every_zero_is_a_root_to_rounding(H):
-    b = HarmonicBasis(H, 0)
-    q = ZeroCrossingQuadrature(b, PowerLaw(1.0, 2.0))
-    rng = np.random.default_rng(H)
-    for _ in range(200):
-        x = rng.normal(size=b.size) / np.arange(1, b.size + 1)
+    b, q, xs = random_orbits(H, 200)
+    for x in xs:
         t = q.zeros(x)
         if t.size:
             assert np.abs(b.synthesis(t) @ x).max() <= 1e-12 * np.abs(x).sum()
@@ -22,12 +27,8 @@ def test_every_zero_is_a_root_to_rounding(H):
 
 def test_newton_leaving_its_bracket_falls_back_to_bisection():
     """A case where plain Newton clipped to the grid cell stuck at the cell edge (error 3.5e-5 before)."""
-    H = 7
-    b = HarmonicBasis(H, 0)
-    q = ZeroCrossingQuadrature(b, PowerLaw(1.0, 2.0))
-    rng = np.random.default_rng(H)
-    for _ in range(18):
-        x = rng.normal(size=b.size) / np.arange(1, b.size + 1)
+    b, q, xs = random_orbits(7, 18)
+    x = xs[-1]
     t = q.zeros(x)
     th = np.linspace(0.0, 2.0 * np.pi, 2_000_001)
     u = b.synthesis(th) @ x
