@@ -190,17 +190,23 @@ def _pick_distinct(lam, V, n, H, Omega, score):
     """n eigenvalues in order of ``score``, skipping shifted copies of those picked.
 
     Genuinely repeated exponents (such as the hull's equal heave and pitch
-    frequencies) have different eigenvectors and are kept.
+    frequencies) have different eigenvectors and are kept.  The eigenvalue
+    half of the copy test (:func:`_is_copy`) is evaluated for all pairs at
+    once; the eigenvector overlap only for the pairs that pass it.
     """
     Vb = V.reshape(2 * H + 1, n, -1)
+    k = np.rint((lam.imag[None, :] - lam.imag[:, None]) / Omega)          # [i, p]
+    close = np.abs(lam[:, None] + 1j * k * Omega - lam[None, :]) <= SAME_TOL * (np.abs(lam)[None, :] + Omega)
+    order = np.argsort(score, kind="stable")
     picked = []
-    for i in np.argsort(score, kind="stable"):
+    for i in order:
         if len(picked) == n:
             break
-        if not any(_is_copy(lam, Vb, i, p, Omega) for p in picked):
+        hits = [p for p in picked if close[i, p]]
+        if not any(_is_copy(lam, Vb, i, p, Omega) for p in hits):
             picked.append(i)
     if len(picked) < n:  # (nearly) defective spectra: fill up in score order
-        rest = [i for i in np.argsort(score, kind="stable") if i not in picked]
+        rest = [i for i in order if i not in picked]
         picked.extend(rest[:n - len(picked)])
     return np.array(picked, dtype=int)
 
@@ -240,26 +246,29 @@ def floquet_exponents(psys: PeriodicLinearSystem, H: int, sorting: str = "imagin
     rows = _odd_rows(H, n) if symmetric else None
     Ms = M[np.ix_(rows, rows)] if symmetric else M
 
-    def full_vectors(V):
-        if not symmetric:
-            return _to_complex_vectors(V, n, H)
-        Vf = np.zeros((M.shape[0], V.shape[1]), dtype=complex)
-        Vf[rows] = V
-        return _to_complex_vectors(Vf, n, H)
-
     if sorting == "imaginary":
         lam = np.linalg.eigvals(Ms)
         pick = np.argsort(np.abs(lam.imag), kind="stable")[:n]
         if _has_shifted_pair(lam[pick], psys.Omega):
-            lam, V = np.linalg.eig(Ms)
-            pick = _pick_distinct(lam, full_vectors(V), n, H, psys.Omega, np.abs(lam.imag))
-    elif sorting == "symmetry":
-        lam, V = np.linalg.eig(Ms)
-        Vc = full_vectors(V)
-        pick = _pick_distinct(lam, Vc, n, H, psys.Omega, _centring(Vc, n, H))
-    else:
-        raise ValueError(f"sorting: {sorting!r} is not allowed; use 'imaginary' or 'symmetry'")
-    ex = lam[pick]
+            return _exponents_by_eigenvectors(Ms, n, H, psys.Omega, rows)
+        ex = lam[pick]
+        return ex[np.argsort(-ex.real, kind="stable")]
+    if sorting == "symmetry":
+        return _exponents_by_eigenvectors(Ms, n, H, psys.Omega, rows, sorting="symmetry")
+    raise ValueError(f"sorting: {sorting!r} is not allowed; use 'imaginary' or 'symmetry'")
+
+
+def _exponents_by_eigenvectors(Ms, n, H, Omega, rows=None, sorting="imaginary"):
+    """The n exponents of the (possibly odd-block, ``rows``) real Hill matrix Ms by the copy test on its
+    eigenvectors, ordered by score (smallest |Im| or best centred), then sorted by real part."""
+    lam, V = np.linalg.eig(Ms)
+    if rows is not None:
+        Vf = np.zeros((n * (2 * H + 1), V.shape[1]), dtype=complex)
+        Vf[rows] = V
+        V = Vf
+    Vc = _to_complex_vectors(V, n, H)
+    score = np.abs(lam.imag) if sorting == "imaginary" else _centring(Vc, n, H)
+    ex = lam[_pick_distinct(lam, Vc, n, H, Omega, score)]
     return ex[np.argsort(-ex.real, kind="stable")]
 
 
@@ -312,8 +321,9 @@ def floquet_exponents_batch(systems, H: int, sorting: str = "imaginary") -> list
         suspect = _shifted_pairs(lp, Om[sel])
         order = np.argsort(-lp.real, axis=1, kind="stable")
         ex = np.take_along_axis(lp, order, axis=1)
+        rows_used = _odd_rows(H, n) if flag else None
         for j, i in enumerate(sel):
-            out[i] = floquet_exponents(systems[i], H, sorting, symmetric=bool(flag)) if suspect[j] else ex[j]
+            out[i] = _exponents_by_eigenvectors(Ms[j], n, H, Om[i], rows_used) if suspect[j] else ex[j]
     return out
 
 
