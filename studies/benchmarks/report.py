@@ -83,8 +83,8 @@ def main(path=None):
                             "max rel. error A", "reference", "load 1 min", "target"], rows))
         lines.append("")
         if "c" in ship:
-            lines.append("**(c) 300 elastic modes against 3 (trace timed without stability; stability measured "
-                         "per point and extrapolated)**\n")
+            lines.append("**(c) 300 elastic modes against 3 (traces without stability, and full traces with "
+                         "stability where measured; otherwise the per-point stability cost extrapolated)**\n")
             rows = []
             for c in ship["c"]:
                 m3, m300 = c["modes_3_without_stability"], c["modes_300_without_stability"]
@@ -95,14 +95,16 @@ def main(path=None):
                              f"per point {c['per_point_ratio_300_over_3_without_stability']:.2f})",
                              f"{ms(m3['stability_sample']['stability_s_per_point_median'])} / "
                              f"{ms(m300['stability_sample']['stability_s_per_point_median'])}",
-                             ms(m300.get("estimated_wall_s_with_stability")),
-                             (f"{c['ratio_300_over_3_with_stability']:.0f} ({c['ratio_with_stability_is'].split(' ')[0]})"
+                             (f"{ms(m3['full_with_stability']['wall_s_median'])} / "
+                              f"{ms(m300['full_with_stability']['wall_s_median'])}" if "full_with_stability" in m300
+                              else ms(m300.get("estimated_wall_s_with_stability")) + " (est.)"),
+                             (f"{c['ratio_300_over_3_with_stability']:.2f} ({c['ratio_with_stability_is'].split(' ')[0]})"
                               if c["ratio_300_over_3_with_stability"] is not None else c["ratio_with_stability_is"]),
                              e(m300["accuracy"]["max_rel_error_A"]),
                              f"{'met' if c['target_met_without_stability'] else 'missed'} without stability, "
                              + {True: "met", False: "missed", None: "failed"}[c["target_met_with_stability"]] + " with"])
             lines.append(table(["H", "points 3 / 300", "R+J evals 3 / 300", "trace w/o stability 3 / 300",
-                                "ratio", "stability per point 3 / 300", "300 modes with stability (est.)",
+                                "ratio", "stability per point 3 / 300", "with stability 3 / 300",
                                 "ratio with stability", "max rel. error A (300)", "target 1.5x"], rows))
             lines.append("")
         if "d" in ship:
@@ -181,7 +183,7 @@ def main(path=None):
             if "measured_s" in v:
                 rows.append([k, ms(v["measured_s"]) + f" (CPU {ms(v.get('cpu_s'))})", "met" if v["met"] else "missed"])
             else:
-                ws = (f"{v['ratio_with_stability']:.0f}x with stability ({v['ratio_with_stability_is'].split(' ')[0]})"
+                ws = (f"{v['ratio_with_stability']:.2f}x with stability ({v['ratio_with_stability_is'].split(' ')[0]})"
                       if v["ratio_with_stability"] is not None else "with stability: " + v["ratio_with_stability_is"])
                 rows.append([k, f"{v['ratio_without_stability']:.2f}x without stability (CPU "
                                 f"{v.get('cpu_ratio_without_stability') or float('nan'):.2f}x); " + ws,

@@ -2,16 +2,15 @@
 
 (b) ``hbcont.trace`` of ``studies/paper/paper.toml`` (3 elastic modes) with H = 1 and
     H = 7, Hill stability and fold location (the defaults).
-(c) the same with 300 elastic modes.  The full trace with stability is timed only
-    with ``--full-300`` (see below); by default the trace is timed without
-    stability (folds located) for 300 and for 3 modes (alternately, run by run,
-    ``--c-repeats`` times, so that load changes hit both alike), and the stability part is
-    measured per point at 300 modes (public API: ``solve(..., stability=True)``
-    minus ``solve(..., stability=False)`` from the converged point) and
-    extrapolated to the branch: ``estimated = trace without stability + points x
-    per-point stability``.  With the current library a full 300-mode run with
-    stability takes hours (about 10 s per point on the benchmark machine), which
-    does not fit the 10-minute budget of run_all.
+(c) the same with 300 elastic modes.  The traces are timed without stability
+    (folds located) for 300 and for 3 modes (alternately, run by run,
+    ``--c-repeats`` times, so that load changes hit both alike), and the full
+    traces with stability likewise ``--full-300`` times (default 2); the ratio
+    with stability is that of the two full traces.  The stability cost per point
+    is also sampled (public API: ``solve(..., stability=True)`` minus
+    ``solve(..., stability=False)`` from the converged point), and with
+    ``--full-300 0`` only the estimate ``trace without stability + points x
+    per-point stability`` is given.
 (d) naive up and down sweeps (``hbcont.sweep``, Newton from the previous point, the
     paper's method) of (b) with step 1e-3, the resolution needed to place each
     jump within 1e-3 of its fold; stability on, as in (b).  Evaluations are
@@ -27,7 +26,7 @@ branch point;  H = 7 -> ``hbcont.solve`` with H = 15 from the branch point padde
 with zeros (truncation error of H = 7).  Points where the reference Newton does
 not converge (next to a fold whose position moves with H) are skipped and counted.
 
-Prints JSON.  Run:  python studies/benchmarks/ship.py [--repeats 3] [--full-300]
+Prints JSON.  Run:  python studies/benchmarks/ship.py [--repeats 3] [--full-300 N]
 """
 from __future__ import annotations
 
@@ -182,10 +181,13 @@ def bench_c(repeats: int, traces_b: dict, full: bool, stab_points: int) -> list:
             if modes == 300:
                 per = d["stability_sample"]["stability_s_per_point_median"]
                 d["estimated_wall_s_with_stability"] = None if per is None else d["wall_s_median"] + len(b) * per
-                if full:
-                    bf, tf, lf = timed(lambda: hbcont.trace(cfg, stability=True), 1, warmup=0)
-                    d["full_with_stability"] = {**branch_summary(bf), **timing_block(tf, len(bf), lf)}
             row[f"modes_{modes}_without_stability"] = d
+        if full:  # the full traces with stability, 3 and 300 modes alternately
+            bfs, tfs, lfs = timed_interleaved(
+                {m: (lambda c=c: hbcont.trace(c, stability=True)) for m, c in cfgs.items()}, full)
+            for modes in cfgs:
+                row[f"modes_{modes}_without_stability"]["full_with_stability"] = {
+                    **branch_summary(bfs[modes]), **timing_block(tfs[modes], len(bfs[modes]), lfs)}
         row["loadavg_after"] = loadavg()
         m3, m300 = row["modes_3_without_stability"], row["modes_300_without_stability"]
         with_stab_3 = traces_b[H][1]["wall_s_median"]
@@ -194,8 +196,9 @@ def bench_c(repeats: int, traces_b: dict, full: bool, stab_points: int) -> list:
         row["per_point_ratio_300_over_3_without_stability"] = ((m300["wall_s_median"] / m300["points"])
                                                                / (m3["wall_s_median"] / m3["points"]))
         if "full_with_stability" in m300:
-            row["ratio_300_over_3_with_stability"] = m300["full_with_stability"]["wall_s_median"] / with_stab_3
-            row["ratio_with_stability_is"] = "measured"
+            row["ratio_300_over_3_with_stability"] = (m300["full_with_stability"]["wall_s_median"]
+                                                      / m3["full_with_stability"]["wall_s_median"])
+            row["ratio_with_stability_is"] = "measured (full traces with stability, 3 and 300 modes alternately)"
         elif m300["estimated_wall_s_with_stability"] is not None:
             row["ratio_300_over_3_with_stability"] = m300["estimated_wall_s_with_stability"] / with_stab_3
             row["ratio_with_stability_is"] = "estimated (300 modes extrapolated from the per-point stability cost)"
@@ -305,8 +308,9 @@ def main(argv=None):
     p.add_argument("--sweep-repeats", type=int, default=1, help="timed runs of each sweep (default 1; ~10-20 s each)")
     p.add_argument("--stability-points", type=int, default=2,
                    help="points at which the per-point stability cost is measured for (c) (default 2)")
-    p.add_argument("--full-300", action="store_true",
-                   help="also run the full 300-mode traces with stability (hours with the current library)")
+    p.add_argument("--full-300", type=int, default=2, metavar="N",
+                   help="timed runs of the full 3- and 300-mode traces with stability, alternately (default 2; "
+                        "about 1 s (H = 1) and 8 s (H = 7) per pair); 0 = only the per-point estimate")
     p.add_argument("--only", choices=("b", "c", "d"), action="append", help="run only these parts (repeatable)")
     args = p.parse_args(argv)
     parts = set(args.only or ("b", "c", "d"))
