@@ -196,9 +196,13 @@ class Branch:
         w = np.asarray(self.omega)
         out = []
         breaks = set(self.piece_starts()[1:])
+        # located folds and bifurcations are points of the branch (labelled with the unstable side):
+        # a label change there puts that point at the end of one segment and the start of the next
+        marked = {int(i) for t in (self.folds, self.bifurcations) for i in t.columns.get("index", [])}
         for a, b in zip(edges[:-1], edges[1:]):
-            lo = a if (a == 0 or a in breaks) else a - 1
-            out.append({"start": int(lo), "end": int(b - 1), "omega_start": float(w[lo]), "omega_end": float(w[b - 1]),
+            lo = a if (a == 0 or a in breaks or a in marked) else a - 1
+            hi = b if (b < len(st) and b in marked and b not in breaks) else b - 1
+            out.append({"start": int(lo), "end": int(hi), "omega_start": float(w[lo]), "omega_end": float(w[hi]),
                         "stable": bool(st[a]), "points": int(b - a)})
         return out
 

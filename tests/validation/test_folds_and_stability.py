@@ -173,3 +173,15 @@ def test_isola_is_found_and_matches_the_solution_count():
     iso = full.omega[start:]
     assert iso[0] == iso[-1]                       # closed
     assert 0.32 < iso.min() < 0.34 and 0.42 < iso.max() < 0.44
+
+
+@pytest.mark.parametrize("H", [1, 5])
+def test_stability_segments_split_exactly_at_the_folds(H):
+    """Stable up to the upper fold, unstable between the folds, stable after: the fold points are shared ends."""
+    b = hbcont.trace(DUFFING, harmonics=H)
+    segs = b.segments()
+    assert [s["stable"] for s in segs] == [True, False, True]
+    folds = sorted(b.folds.omega, reverse=True)   # traced upwards: the upper fold comes first
+    assert segs[0]["omega_end"] == segs[1]["omega_start"] == folds[0]
+    assert segs[1]["omega_end"] == segs[2]["omega_start"] == folds[1]
+    assert segs[0]["end"] == segs[1]["start"] and segs[1]["end"] == segs[2]["start"]
