@@ -30,6 +30,25 @@ def load(path, name=None):
     return _load(path, name)
 
 
+def study(source, *, executor=None, workers=None, should_stop=None, resume=None, on_case=None):
+    """Run a parameter study (a grid of config variants) in parallel; see :mod:`hbcont.parameter_study`."""
+    from .parameter_study import study as _study
+    return _study(source, executor=executor, workers=workers, should_stop=should_stop, resume=resume,
+                  on_case=on_case)
+
+
+def save_study(result, path):
+    """Write a study's cases to HDF5 under ``/cases/<name>/`` (atomically)."""
+    from .io.hdf5 import save_study as _save_study
+    return _save_study(result, path)
+
+
+def load_study(path):
+    """Read a study file back (see :func:`hbcont.io.hdf5.load_study`)."""
+    from .io.hdf5 import load_study as _load_study
+    return _load_study(path)
+
+
 def load_all(path):
     """Read every branch of an hbcont HDF5 file as a dict name -> Branch."""
     from .io.hdf5 import load_all as _load_all
@@ -37,4 +56,4 @@ def load_all(path):
 
 
 __all__ = ["Branch", "Table", "Config", "load_config", "ConvergenceError", "InputError", "Termination",
-           "build_model", "build_system", "compare", "fold_curves", "ramp", "timesim", "resume", "solve", "sweep", "trace", "save", "load", "load_all", "__version__"]
+           "build_model", "build_system", "compare", "fold_curves", "ramp", "timesim", "resume", "solve", "sweep", "trace", "save", "load", "load_all", "study", "save_study", "load_study", "__version__"]

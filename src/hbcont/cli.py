@@ -56,6 +56,16 @@ def _positive_float(text):
     return v
 
 
+def _positive_int(text):
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"{text!r} must be >= 1")
+    return v
+
+
 def _harmonics(text):
     try:
         v = int(text)
@@ -130,6 +140,13 @@ def build_parser() -> argparse.ArgumentParser:
     rp.add_argument("--omega-max", type=_positive_float, help="highest Omega")
     rp.add_argument("--name", help="branch name in the file")
 
+    st = sub.add_parser("study", help="a parameter study: every case of a study file traced, in parallel")
+    st.add_argument("study", help="study TOML file (a config plus a [study] table)")
+    st.add_argument("-o", "--output", required=True, help="HDF5 study file (cases under /cases/<name>/)")
+    st.add_argument("--workers", type=_positive_int, default=None,
+                    help="worker processes (default: the CPU count, at most the number of cases; 1 = no pool)")
+    st.add_argument("--resume", action="store_true",
+                    help="keep the done cases of OUTPUT and run the failed and missing ones")
     r = sub.add_parser("run", help="trace a config end to end: HDF5 file, PNG figure and a summary")
     r.add_argument("config", help="TOML config file")
     r.add_argument("-o", "--output-dir", default="results", help="output folder (default: results)")
@@ -330,11 +347,51 @@ def cmd_run(args, stop):
     print(f"  wrote {h5} and {png}")
 
 
+def cmd_study(args, stop):
+    from .io.hdf5 import load_study, save_study
+    from .parameter_study import StudyResult, parse_study, study
+    _check_output(args.output)
+    spec = parse_study(args.study)
+    output = Path(args.output)
+    resume = None
+    if output.exists():
+        if not args.resume:
+            raise _UsageError(f"-o {output}: exists; continue it with --resume, or choose another file")
+        resume = load_study(output)
+    saved = {"t": 0.0, "cases": dict(resume.cases) if resume else {}}
+
+    def on_case(case):  # save as cases finish (at most every 2 s), so that a kill loses little
+        saved["cases"][case.name] = case
+        if time.monotonic() - saved["t"] >= 2.0:
+            save_study(StudyResult({n: saved["cases"][n] for n in spec.cases if n in saved["cases"]}, spec.text),
+                       output)
+            saved["t"] = time.monotonic()
+
+    res = study(spec, workers=args.workers, should_stop=stop, resume=resume, on_case=on_case)
+    save_study(res, output)
+    n = len(spec.cases)
+    print(f"study {args.study}: {len(res.done)} of {n} cases done, {len(res.failed)} failed, "
+          f"{len(res.missing)} not run -> {output}")
+    for name in res.failed:
+        print(f"  {name}: failed: {res.cases[name].error}")
+    if res.interrupted:
+        raise _Interrupted(f"study interrupted by signal {stop.signal}; {len(res.cases)} of {n} cases saved to "
+                           f"{output}; continue with: hbcont study {args.study} -o {output} --resume")
+    if res.failed:
+        raise _Failure(f"{len(res.failed)} of {n} cases failed (listed above, kept with their partial branches "
+                       f"in {output}); the other cases are done")
+
+
 def cmd_info(args, stop):
-    from .io.hdf5 import file_info, load_all
+    from .io.hdf5 import file_info, is_study_file, load_all, load_study
     info = file_info(args.file)
     branches = load_all(args.file)
     data = {"file": args.file, **info, "branches": [b.summary() for b in branches.values()]}
+    study = load_study(args.file) if is_study_file(args.file) else None
+    if study is not None:
+        data["cases"] = [{"name": c.name, "status": c.status, "error": c.error, "overrides": c.overrides,
+                          "seconds": c.seconds, "branches": [b.summary() for b in c.branches]}
+                         for c in study.cases.values()]
     if args.json:
         print(json.dumps(data, indent=2, default=str))
         return
@@ -342,6 +399,11 @@ def cmd_info(args, stop):
           f"created {info.get('created')}")
     for s in data["branches"]:
         print(_text_summary(s, indent="  "))
+    for c in data.get("cases", []):
+        print(f"  case {c['name']}: {c['status']}" + (f" ({c['error']})" if c["error"] else "")
+              + f", {c['seconds']:.2f} s")
+        for s in c["branches"]:
+            print(_text_summary(s, indent="    "))
 
 
 def cmd_plot(args, stop):
@@ -415,7 +477,8 @@ def _text_summary(s: dict, indent=""):
     return "\n".join(lines)
 
 
-COMMANDS = {"trace": cmd_trace, "compare": cmd_compare, "folds": cmd_folds, "timesim": cmd_timesim, "ramp": cmd_ramp, "sweep": cmd_sweep, "run": cmd_run, "info": cmd_info, "plot": cmd_plot}
+COMMANDS = {"trace": cmd_trace, "compare": cmd_compare, "folds": cmd_folds, "timesim": cmd_timesim, "ramp": cmd_ramp,
+            "sweep": cmd_sweep, "study": cmd_study, "run": cmd_run, "info": cmd_info, "plot": cmd_plot}
 
 
 def main(argv=None) -> int:

@@ -62,32 +62,48 @@ def save(branches, path, *, config_text: str | None = None, append: bool = False
     path = Path(path)
     if path.is_dir():
         raise InputError("path", str(path), "is a directory; give a file name such as out.h5")
+    keep = append and path.exists()
+    if keep:
+        _check_file(path)
+
+    def fill(f):
+        text = config_text
+        if text is None:
+            text = next((b.attrs.get("config") for b in items.values() if b.attrs.get("config")), "")
+        _root_attrs(f, text)
+        group = f["branches"] if "branches" in f else f.create_group("branches", track_order=True)
+        for name, b in items.items():
+            if name in group:
+                del group[name]
+            write_branch(group.create_group(name), b)
+
+    return _write_atomically(path, fill, copy_from=path if keep else None)
+
+
+def _root_attrs(f: h5py.File, config_text: str):
+    f.attrs["hbcont_version"] = __version__
+    f.attrs["schema_version"] = SCHEMA_VERSION
+    now = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
+    if "created" not in f.attrs:
+        f.attrs["created"] = now
+    f.attrs["modified"] = now
+    if config_text or "config" not in f.attrs:
+        f.attrs["config"] = config_text or ""
+
+
+def _write_atomically(path: Path, fill, copy_from: Path | None = None) -> Path:
+    """Build the file in a temporary sibling (a copy of ``copy_from`` if given) with ``fill(h5file)``,
+    flush and fsync it, then rename it over ``path``: the old file stays intact until the new one is whole."""
+    if path.is_dir():
+        raise InputError("path", str(path), "is a directory; give a file name such as out.h5")
     if path.parent and not path.parent.exists():
         path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
     try:
-        if append and path.exists():
-            _check_file(path)
-            shutil.copyfile(path, tmp)
-            mode = "r+"
-        else:
-            mode = "w"
-        with h5py.File(tmp, mode, track_order=True) as f:
-            if config_text is None:
-                config_text = next((b.attrs.get("config") for b in items.values() if b.attrs.get("config")), "")
-            f.attrs["hbcont_version"] = __version__
-            f.attrs["schema_version"] = SCHEMA_VERSION
-            now = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
-            if "created" not in f.attrs:
-                f.attrs["created"] = now
-            f.attrs["modified"] = now
-            if config_text or "config" not in f.attrs:
-                f.attrs["config"] = config_text or ""
-            group = f["branches"] if "branches" in f else f.create_group("branches", track_order=True)
-            for name, b in items.items():
-                if name in group:
-                    del group[name]
-                write_branch(group.create_group(name), b)
+        if copy_from is not None:
+            shutil.copyfile(copy_from, tmp)
+        with h5py.File(tmp, "r+" if copy_from is not None else "w", track_order=True) as f:
+            fill(f)
             f.flush()
         with open(tmp, "rb+") as fh:
             os.fsync(fh.fileno())
@@ -258,3 +274,74 @@ def file_info(path) -> dict:
     path = _check_file(path)
     with h5py.File(path, "r") as f:
         return {k: (v.item() if hasattr(v, "item") else v) for k, v in f.attrs.items() if k != "config"}
+
+
+# ------------------------------------------------------------------ studies
+STUDY_STATUSES = ("done", "failed")
+
+
+def save_study(result, path) -> Path:
+    """Write a :class:`hbcont.parameter_study.StudyResult` atomically: one group per case under ``/cases/<name>/``.
+
+    Each case group has the attributes ``config`` (its TOML text), ``status`` ("done" or
+    "failed"), ``error`` (the message), ``overrides`` (JSON: the study values of the case) and
+    ``seconds``, and its branches under ``branches/`` in the usual layout.  The root has the
+    usual attributes (``config`` holds the study file's text) and an empty ``/branches`` group.
+    """
+    def fill(f):
+        _root_attrs(f, result.text or "")
+        f.attrs["kind"] = "study"
+        f.create_group("branches", track_order=True)
+        cases = f.create_group("cases", track_order=True)
+        for name, case in result.cases.items():
+            _validate_name(name)
+            g = cases.create_group(name, track_order=True)
+            g.attrs["config"] = case.config_text
+            g.attrs["status"] = case.status
+            g.attrs["error"] = case.error or ""
+            g.attrs["overrides"] = json.dumps(case.overrides, default=_json_default)
+            g.attrs["seconds"] = float(case.seconds)
+            bg = g.create_group("branches", track_order=True)
+            for b in case.branches:
+                _validate_name(b.name)
+                write_branch(bg.create_group(b.name), b)
+
+    return _write_atomically(Path(path), fill)
+
+
+def is_study_file(path) -> bool:
+    path = _check_file(path)
+    with h5py.File(path, "r") as f:
+        return "cases" in f
+
+
+def load_study(path):
+    """Read a study file back into a :class:`hbcont.parameter_study.StudyResult` (cases in file order)."""
+    from ..parameter_study import CaseResult, StudyResult
+
+    path = _check_file(path)
+    with h5py.File(path, "r") as f:
+        if "cases" not in f or not isinstance(f["cases"], h5py.Group):
+            raise FileFormatError("/cases", "missing", "not a study file (written by `hbcont study`)")
+        cases = {}
+        for name, g in f["cases"].items():
+            where = f"/cases/{name}"
+            if not isinstance(g, h5py.Group):
+                raise FileFormatError(where, "a dataset", "must be a group holding one case")
+            status = g.attrs.get("status")
+            if status not in STUDY_STATUSES:
+                raise FileFormatError(f"{where}.status", status, f"must be one of {list(STUDY_STATUSES)}")
+            try:
+                overrides = json.loads(g.attrs.get("overrides", "{}"))
+            except (TypeError, ValueError):
+                raise FileFormatError(f"{where}.overrides", "not JSON", "must be a JSON object") from None
+            branches = []
+            if "branches" in g:
+                for bname, bg in g["branches"].items():
+                    b = read_branch(bg, f"{where}/branches/{bname}")
+                    b.attrs.setdefault("config", str(g.attrs.get("config", "")))
+                    branches.append(b)
+            cases[name] = CaseResult(name, str(g.attrs.get("config", "")), str(status), str(g.attrs.get("error", "")),
+                                     branches, overrides if isinstance(overrides, dict) else {},
+                                     float(g.attrs.get("seconds", 0.0)))
+        return StudyResult(cases, str(f.attrs.get("config", "")))
