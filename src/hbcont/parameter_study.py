@@ -231,8 +231,12 @@ def run_study(spec: StudySpec, *, executor: cf.Executor | None = None, workers: 
             if should_stop is not None and should_stop():
                 interrupted = True
                 break
-            res = run_case(name, spec.cases[name].text, spec.task, spec.stability, spec.overrides[name],
-                           should_stop=should_stop)
+            try:
+                res = run_case(name, spec.cases[name].text, spec.task, spec.stability, spec.overrides[name],
+                               should_stop=should_stop)
+            except Exception as exc:  # noqa: BLE001  (as in a pool: the case fails, the study goes on)
+                res = CaseResult(name, spec.cases[name].text, "failed", f"{type(exc).__name__}: {exc}",
+                                 overrides=dict(spec.overrides[name]))
             if res.branches and res.branches[0].termination == "user-stop":
                 interrupted = True  # stopped inside this case: not a result, run again on resume
                 break
