@@ -163,15 +163,18 @@ def _correct_on_chord(system, ya, yb, s, copts):
     return y, False
 
 
-def _locate(system, ya, yb, kind, options, copts):
-    """Regula falsi (Illinois variant) on the test function along the chord ya -> yb."""
+def _locate(system, ya, yb, kind, options, copts, mu_a, mu_b):
+    """Regula falsi (Illinois variant) on the test function along the chord ya -> yb.
+
+    ``mu_a``, ``mu_b``: the multipliers already known at the two branch points (the ends of the chord).
+    """
     def test(s):
         y, _ = _correct_on_chord(system, ya, yb, s, copts)
         return _test_value(point_multipliers(system, y[:-1], y[-1], options), kind), y
 
     a, b = 0.0, 1.0
-    fa, y_a = test(a)
-    fb, y_b = test(b)
+    fa, y_a = _test_value(mu_a, kind), ya
+    fb, y_b = _test_value(mu_b, kind), yb
     if fa * fb > 0:
         return (y_a if abs(fa) < abs(fb) else y_b), "bracketed", 1.0
     side = 0
@@ -237,7 +240,7 @@ def branch_stability(system, lam, xs, fold_indices=(), options: StabilityOptions
         kind = _crossing_kind(mus[i], mus[i + 1], options.tol)
         ya = np.append(xs[i], lam[i])
         yb = np.append(xs[i + 1], lam[i + 1])
-        y, status, prec = _locate(system, ya, yb, kind, options, continuation_options)
+        y, status, prec = _locate(system, ya, yb, kind, options, continuation_options, mus[i], mus[i + 1])
         bifs.append({"index": i + 1, "lam": float(y[-1]), "x": y[:-1], "kind": kind, "status": status,
                      "precision": float(prec * abs(lam[i + 1] - lam[i]))})
     # de-duplicate: a fold point changes the count on one side only
