@@ -41,9 +41,10 @@ def fastest_frequency(psys: PeriodicLinearSystem) -> float:
     return float(np.max(np.abs(np.linalg.eigvals(mean_matrix(psys)).imag), initial=0.0))
 
 
-def _steps(psys, phase_step, min_steps):
+def _steps(psys, phase_step, min_steps, span=None):
     w = fastest_frequency(psys)
-    return max(min_steps, int(np.ceil(psys.period * max(w, psys.Omega) / phase_step)))
+    span = psys.period if span is None else span
+    return max(min_steps, int(np.ceil(span * max(w, psys.Omega) / phase_step)))
 
 
 def _ordered_product(P):
@@ -56,8 +57,9 @@ def _ordered_product(P):
 
 
 def monodromy(psys: PeriodicLinearSystem, steps: int | None = None, phase_step: float = 0.25,
-              min_steps: int = 64, method: str = "rk4") -> np.ndarray:
-    """The monodromy matrix Phi(T) of ``s' = A(t) s``, T = 2 pi / Omega.
+              min_steps: int = 64, method: str = "rk4", span: float | None = None) -> np.ndarray:
+    """The monodromy matrix Phi(T) of ``s' = A(t) s``, T = 2 pi / Omega (or the transition
+    matrix over ``span`` from t = 0, e.g. T/2).
 
     ``method="rk4"`` (default): the classical Runge–Kutta step matrix, built for
     all steps at once by batched products (A at the step ends and midpoints);
@@ -65,8 +67,9 @@ def monodromy(psys: PeriodicLinearSystem, steps: int | None = None, phase_step: 
     solve).  Both are fourth order; the step satisfies h w_max <= phase_step.
     """
     n = psys.n
-    steps = steps or _steps(psys, phase_step, min_steps)
-    h = psys.period / steps
+    span = psys.period if span is None else float(span)
+    steps = steps or _steps(psys, phase_step, min_steps, span)
+    h = span / steps
     I = np.eye(n)
     if method == "rk4":
         A = psys.matrix(0.5 * h * np.arange(2 * steps + 1))           # ends and midpoints
@@ -91,7 +94,21 @@ def monodromy(psys: PeriodicLinearSystem, steps: int | None = None, phase_step: 
     return _ordered_product(I + h * (_B[0] * stages[:, :n] + _B[1] * stages[:, n:]))
 
 
-def monodromy_multipliers(psys: PeriodicLinearSystem, **kwargs) -> np.ndarray:
-    """Eigenvalues of the monodromy matrix, largest modulus first."""
-    mu = np.linalg.eigvals(monodromy(psys, **kwargs))
+def monodromy_multipliers(psys: PeriodicLinearSystem, half_period: bool | None = None, **kwargs) -> np.ndarray:
+    """Eigenvalues of the monodromy matrix, largest modulus first.
+
+    When every coefficient h_j(theta) has even harmonics only (a half-wave symmetric
+    orbit under odd force laws: :func:`hbcont.stability.hill.is_half_wave_symmetric`),
+    A(t) has period T/2, so Phi(T) = Phi(T/2)^2 and the multipliers are the squares
+    of the eigenvalues of Phi(T/2): half the integration (``half_period``, default
+    detected).  A multiplier -1 of the half map (symmetry breaking) becomes +1 of the
+    full one, and +-i becomes -1 (period doubling), as they should.
+    """
+    if half_period is None:
+        from .hill import is_half_wave_symmetric
+        half_period = is_half_wave_symmetric(psys)
+    if half_period:
+        mu = np.linalg.eigvals(monodromy(psys, span=0.5 * psys.period, **kwargs)) ** 2
+    else:
+        mu = np.linalg.eigvals(monodromy(psys, **kwargs))
     return mu[np.argsort(-np.abs(mu), kind="stable")]
