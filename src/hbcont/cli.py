@@ -414,6 +414,8 @@ def cmd_plot(args, stop):
     _check_output(args.output, (".png", ".pdf", ".svg"))
     branches = load_all(args.file)
     if not branches:
+        branches = _study_branches(args.file)
+    if not branches:
         raise InputError("file", args.file, "holds no branches to plot")
     if args.branch:
         missing = [n for n in args.branch if n not in branches]
@@ -426,6 +428,22 @@ def cmd_plot(args, stop):
         raise InputError("--quantity", args.quantity, str(exc)) from None
     _atomic_savefig(fig, Path(args.output))
     print(f"wrote {args.output}")
+
+
+def _study_branches(path) -> dict:
+    """The branches of every case of a study file, labelled "<case> <branch>" (empty for other files)."""
+    import copy
+
+    from .io.hdf5 import is_study_file, load_study
+    if not is_study_file(path):
+        return {}
+    out = {}
+    for case in load_study(path).cases.values():
+        for b in case.branches:
+            labelled = copy.copy(b)
+            labelled.name = f"{case.name} {b.name}"
+            out[labelled.name] = labelled
+    return out
 
 
 def _atomic_savefig(fig, path: Path):

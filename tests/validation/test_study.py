@@ -186,3 +186,16 @@ def test_cli_study_exit_1_lists_the_failed_cases(tmp_path):
     assert "damping=0,cubic=0: failed" in r.stdout and "1 of 2 cases failed" in r.stderr
     info = subprocess.run([sys.executable, "-m", "hbcont.cli", "info", str(out)], capture_output=True, text=True)
     assert info.returncode == 0 and "case damping=0.04,cubic=0: done" in info.stdout
+
+
+def test_plot_of_a_study_file_overlays_its_cases(duffing_study, tmp_path):
+    out = hbcont.save_study(hbcont.study(duffing_study, workers=1), tmp_path / "s.h5")
+    fig = tmp_path / "s.png"
+    r = subprocess.run([sys.executable, "-m", "hbcont.cli", "plot", str(out), "-o", str(fig),
+                        "--branch", "soft continuation", "--branch", "force=0.3,harmonics=1 continuation"],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert fig.stat().st_size > 10_000
+    r = subprocess.run([sys.executable, "-m", "hbcont.cli", "plot", str(out), "-o", str(fig), "--branch", "nope"],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and "soft continuation" in r.stderr

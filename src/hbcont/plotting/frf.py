@@ -20,6 +20,8 @@ QUANTITIES = {
     "P_a": ("P_a", r"$\langle P_a \rangle$"),
 }
 _POWER = ("P_in", "P_a")
+_MDOF_LABELS = {"amplitude": "first-harmonic amplitude of the element coordinate",
+                "peak": "max |element coordinate|"}
 
 
 def values(branch, quantity: str, db: bool = False) -> tuple[np.ndarray, str]:
@@ -27,6 +29,8 @@ def values(branch, quantity: str, db: bool = False) -> tuple[np.ndarray, str]:
     if quantity not in QUANTITIES:
         raise ValueError(f"quantity: {quantity!r} is not allowed; use one of {list(QUANTITIES)}")
     key, label = QUANTITIES[quantity]
+    if branch.attrs.get("model", "ship") != "ship" and quantity in _MDOF_LABELS:
+        label = _MDOF_LABELS[quantity]   # Duffing, 2-DOF: the element coordinate itself, not delta / a
     y = getattr(branch, key)
     if y is None:
         raise ValueError(f"quantity: {quantity!r} is not stored in branch {branch.name!r}")
