@@ -277,6 +277,20 @@ class LinearLaw:
         return h
 
 
+def finite_slope(quad) -> bool:
+    """True when the quadrature's law has a bounded derivative (linear, polynomial, exponent >= 1)."""
+    if isinstance(quad, LinearLaw):
+        return True
+    return getattr(quad.law, "exponent", 3.0) >= 1.0
+
+
+def pointwise_derivative(quad, u) -> np.ndarray:
+    """f'(u) of the quadrature's law at the values u (the linear law's constant slope broadcast)."""
+    if isinstance(quad, LinearLaw):
+        return np.full(np.shape(u), quad.coefficient)
+    return quad.law.derivative(np.asarray(u, dtype=float))
+
+
 def grazing_margin(basis: HarmonicBasis, x, samples: int = 8192) -> float:
     """Smallest |local extremum| of u(theta) = S(theta) x relative to max |u| (inf without extrema).
 

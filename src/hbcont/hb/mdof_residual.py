@@ -373,7 +373,25 @@ class MDOFHarmonicBalance:
                 hs.append(disp[i].derivative_harmonics(xs[j], m_max))
             else:
                 hs.append(vel[i].derivative_harmonics(Omega * (b.D @ xs[j]), m_max))
-        return PeriodicLinearSystem(A0, B, R, np.array(hs).reshape(-1, m_max + 1), float(Omega))
+        return PeriodicLinearSystem(A0, B, R, np.array(hs).reshape(-1, m_max + 1), float(Omega),
+                                    self._exact_coefficients(xs, Omega))
+
+    def _exact_coefficients(self, xs, Omega):
+        """theta -> f'(u_j(theta)) per variational term along the orbit (None if a slope is unbounded)."""
+        from .aft import finite_slope, pointwise_derivative
+
+        _, _, _, which = self._var
+        quads = [self._elements[j][0 if kind == "d" else 1][i] for j, kind, i in which]
+        if not all(finite_slope(q) for q in quads):
+            return None
+        b = self.basis
+        signals = [xs[j] if kind == "d" else Omega * (b.D @ xs[j]) for j, kind, _ in which]
+        X = np.array(signals).T if signals else np.zeros((self.nb, 0))
+
+        def exact(theta):
+            U = b.synthesis(theta) @ X                                    # theta.shape + (terms,)
+            return np.stack([pointwise_derivative(q, U[..., k]) for k, q in enumerate(quads)], axis=-1)
+        return exact
 
     def variational_systems(self, xs, Omegas, m_max: int | None = None) -> list:
         """:meth:`variational_system` of many orbits, the derivative harmonics computed for all at once."""
@@ -394,7 +412,8 @@ class MDOFHarmonicBalance:
             else:
                 hs.append(derivative_harmonics_many(vel[i], (b.D @ Xj) * Om, m_max))
         h = np.stack(hs, axis=1) if hs else np.zeros((len(Om), 0, m_max + 1), dtype=complex)
-        return [PeriodicLinearSystem(A0, B, R, h[p], float(Om[p])) for p in range(len(Om))]
+        return [PeriodicLinearSystem(A0, B, R, h[p], float(Om[p]), self._exact_coefficients(X[p], float(Om[p])))
+                for p in range(len(Om))]
 
     def grazing(self, x, Omega, threshold: float = 1e-4) -> list:
         """Descriptions of the non-smooth elements (power laws, exponent < 1) whose signal grazes zero at x."""

@@ -205,7 +205,22 @@ class ShipHarmonicBalance:
         hk = self.spring.derivative_harmonics(x, m_max)
         hc = self.damper.derivative_harmonics(Omega * (self.basis.D @ x), m_max)
         return PeriodicLinearSystem(A0, np.array([Bcol, Bcol]), np.array([R_disp, R_vel]), np.array([hk, hc]),
-                                    float(Omega))
+                                    float(Omega), self._exact_coefficients(x, Omega))
+
+    def _exact_coefficients(self, x, Omega):
+        """theta -> (k(theta), c(theta)) = (f_q'(Delta), f_p'(Delta')) along the orbit, for bounded slopes."""
+        from .aft import finite_slope, pointwise_derivative
+
+        if not (finite_slope(self.spring) and finite_slope(self.damper)):
+            return None
+        b, spring, damper = self.basis, self.spring, self.damper
+        xd = np.column_stack([np.asarray(x, dtype=float), Omega * (b.D @ np.asarray(x, dtype=float))])
+
+        def exact(theta):
+            uv = b.synthesis(theta) @ xd
+            return np.stack([pointwise_derivative(spring, uv[..., 0]), pointwise_derivative(damper, uv[..., 1])],
+                            axis=-1)
+        return exact
 
     def grazing(self, x, Omega, threshold: float = 1e-4) -> list:
         """Descriptions of the non-smooth isolator laws (exponent < 1) whose signal grazes zero at x."""

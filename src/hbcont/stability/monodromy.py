@@ -17,8 +17,9 @@ step's start, middle and end,
 (the two-stage Gauss–Legendre collocation is an A-stable alternative: one
 batched 2n x 2n solve).  All N step matrices are built at once and the
 monodromy ``Phi = P_{N-1} ... P_0`` comes from log2(N) batched products.  N
-is chosen from the fastest natural frequency w_max of the mean system so that
-h w_max <= ``phase_step`` (default 0.25 rad; local error O((h w)^5)).
+is chosen from the fastest natural frequency w_max of the mean system and the
+fastest harmonic of the coefficients, so that h w <= ``phase_step`` (default 0.25 rad;
+local error O((h w)^5)).
 """
 from __future__ import annotations
 
@@ -42,9 +43,11 @@ def fastest_frequency(psys: PeriodicLinearSystem) -> float:
 
 
 def _steps(psys, phase_step, min_steps, span=None):
-    w = fastest_frequency(psys)
+    """Steps with h w <= phase_step for w the fastest natural frequency of the mean system and
+    the fastest harmonic m_max Omega of the periodic coefficients (both must be resolved)."""
+    w = max(fastest_frequency(psys), psys.Omega * max(psys.h.shape[1] - 1, 1))
     span = psys.period if span is None else span
-    return max(min_steps, int(np.ceil(span * max(w, psys.Omega) / phase_step)))
+    return max(min_steps, int(np.ceil(span * w / phase_step)))
 
 
 def _ordered_product(P):

@@ -14,7 +14,7 @@ The coefficients are stored as complex Fourier coefficients
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -30,6 +30,13 @@ class PeriodicLinearSystem:
     h : (n_terms, m_max + 1) complex array, the coefficients h_m for m >= 0
         (h_{-m} = conj(h_m))
     Omega : float
+    exact : callable, optional
+        ``exact(theta)`` -> h_j(theta) of shape theta.shape + (n_terms,): the
+        coefficients themselves (f'(u(theta)) along the orbit), used by
+        :meth:`matrix` instead of the truncated Fourier series.  A kinked law
+        (q = 2: f' = 2|u|) has a slowly converging series, and a monodromy
+        integrated through its truncation can be far off; Hill's method uses
+        ``h`` (the truncation consistent with the harmonic balance).
     """
 
     A0: np.ndarray
@@ -37,6 +44,7 @@ class PeriodicLinearSystem:
     R: np.ndarray
     h: np.ndarray
     Omega: float
+    exact: object = field(default=None, compare=False, repr=False)
 
     @property
     def n(self) -> int:
@@ -49,6 +57,9 @@ class PeriodicLinearSystem:
     def matrix(self, t) -> np.ndarray:
         """A(t) at times t (array): shape t.shape + (n, n)."""
         t = np.asarray(t, dtype=float)
+        if self.exact is not None:
+            c = self.exact(t * self.Omega)
+            return self.A0 + np.einsum("...j,ja,jb->...ab", c, self.B, self.R)
         m = np.arange(self.h.shape[1])
         ph = np.exp(1j * np.multiply.outer(t * self.Omega, m))           # (..., M)
         c = 2.0 * np.real(ph @ self.h.T) - np.real(self.h[:, 0])        # (..., terms): h0 counted once
