@@ -223,8 +223,9 @@ class StabilityOptions(_Options):
         matrix of the variational equations integrated over one period
         (:mod:`hbcont.stability.monodromy`); ``"auto"`` (default): Hill where its
         truncated spectrum resolves the system, i.e. where the fastest natural
-        frequency of the mean linearised system is at most (H_s + 1/2) Omega
-        (then a copy of every exponent lies near the fundamental strip), and
+        frequency of the mean linearised system times ``hill_margin`` is at most
+        (H_s + 1/2) Omega (then a copy of every exponent lies well inside the
+        retained harmonics), and
         the monodromy elsewhere (for the ship: the hull modes at low Omega) —
         provided the orbit has at least ``monodromy_min_harmonics`` harmonics:
         the variational equations of a one-harmonic orbit are not those of the
@@ -233,6 +234,10 @@ class StabilityOptions(_Options):
         consistent with its folds.
     monodromy_min_harmonics : int
         See ``method`` (default 3).
+    hill_margin : float
+        See ``method`` (default 2): with 1 (the bare condition) strongly
+        superharmonic orbits of the rigid ship at H = 7 got Hill labels that the
+        converged monodromy contradicts (docs/jumps.md, H = 7).
     mode_cutoff : float or None
         Ship model: the stability problem keeps the hull modes with
         Xi_n <= mode_cutoff * max((H + 1) Omega, 1) (default 3; all modes of the
@@ -263,6 +268,7 @@ class StabilityOptions(_Options):
 
     method: str = "auto"
     monodromy_min_harmonics: int = 3
+    hill_margin: float = 2.0
     mode_cutoff: float | None = 3.0
     harmonics: int | None = None
     max_size: int = 96
@@ -273,6 +279,9 @@ class StabilityOptions(_Options):
     def __post_init__(self):
         _count("stability.max_size", self.max_size, 2)
         _count("stability.monodromy_min_harmonics", self.monodromy_min_harmonics, 1)
+        _check("stability.hill_margin", self.hill_margin,
+               isinstance(self.hill_margin, (int, float)) and not isinstance(self.hill_margin, bool)
+               and self.hill_margin >= 1.0, "use a number >= 1")
         if self.mode_cutoff is not None:
             _positive("stability.mode_cutoff", self.mode_cutoff)
         _check("stability.method", self.method, self.method in ("auto", "hill", "monodromy"),

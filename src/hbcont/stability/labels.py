@@ -53,7 +53,7 @@ def _method(system, psys, Hs: int, options: StabilityOptions) -> str:
         return method
     if system.harmonics < options.monodromy_min_harmonics:
         return "hill"
-    limit = (Hs + 0.5) * psys.Omega
+    limit = (Hs + 0.5) * psys.Omega / options.hill_margin
     # |eigenvalue| <= max row sum (Gershgorin): skip the eigen-solve when that already decides
     resolved = np.abs(mean_matrix(psys)).sum(axis=1).max() <= limit or fastest_frequency(psys) <= limit
     return "hill" if resolved else "monodromy"
