@@ -224,8 +224,8 @@ class StabilityOptions(_Options):
         (:mod:`hbcont.stability.monodromy`); ``"auto"`` (default): Hill where its
         truncated spectrum resolves the system, i.e. where the fastest natural
         frequency of the mean linearised system times ``hill_margin`` is at most
-        (H_s + 1/2) Omega (then a copy of every exponent lies well inside the
-        retained harmonics), and
+        (H_s + 1/2) Omega (then a copy of every exponent lies near the
+        fundamental strip), and
         the monodromy elsewhere (for the ship: the hull modes at low Omega) —
         provided the orbit has at least ``monodromy_min_harmonics`` harmonics:
         the variational equations of a one-harmonic orbit are not those of the
@@ -235,9 +235,13 @@ class StabilityOptions(_Options):
     monodromy_min_harmonics : int
         See ``method`` (default 3).
     hill_margin : float
-        See ``method`` (default 2): with 1 (the bare condition) strongly
-        superharmonic orbits of the rigid ship at H = 7 got Hill labels that the
-        converged monodromy contradicts (docs/jumps.md, H = 7).
+        See ``method`` (default 1, the bare condition).  2 sends more points to
+        the monodromy: on the flexible ship at H = 7 that moves the NS points to
+        within 3e-5 of shooting (4e-4 with Hill at H_s = 3) and fixes a rigid-ship
+        label at Omega = 0.0889 (docs/jumps.md, H = 7), but on the H = 3 p, q grid
+        it raised the difference from shooting at some points (up to 7e-2 in the
+        largest modulus), where Hill with the solution's own H is the consistent
+        choice; docs/stability.md section 2.
     mode_cutoff : float or None
         Ship model: the stability problem keeps the hull modes with
         Xi_n <= mode_cutoff * max((H + 1) Omega, 1) (default 3; all modes of the
@@ -268,7 +272,7 @@ class StabilityOptions(_Options):
 
     method: str = "auto"
     monodromy_min_harmonics: int = 3
-    hill_margin: float = 2.0
+    hill_margin: float = 1.0
     mode_cutoff: float | None = 3.0
     harmonics: int | None = None
     max_size: int = 96
