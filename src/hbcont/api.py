@@ -472,7 +472,7 @@ def _grazing_note(system, x, lam) -> str:
         return ""
     return (f"; at the last point (Omega = {lam:.10g}) {'; '.join(found)}: a force law with exponent below 1 is not "
             f"differentiable where a zero pair is born, so Newton cannot cross this grazing point (a property of "
-            f"the model, not of the step size); the rest of the window is traced from its other end.")
+            f"the model, not of the step size; `trace` goes on from the other end of the window).")
 
 
 def _continue(system, x0, lam0, lam1, opts, should_stop) -> ContinuationResult:
