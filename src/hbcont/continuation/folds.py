@@ -21,6 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..solvers.bracket import falsi_point, illinois_update
+
 
 @dataclass
 class FoldPoint:
@@ -105,6 +107,29 @@ def locate_fold(system, left, right, options, max_iter: int = 12) -> FoldPoint:
     return _locate_by_chord(system, left, right, options, evals)
 
 
+def correct_on_chord(system, ya, d, s: float, *, tol: float, x_floor: float, max_iter: int):
+    """The branch point on the hyperplane through ya + s d orthogonal to the chord d (Newton on the
+    bordered system ``[R_x R_lam; d^T] dy = -(R, <d, y - y_p>)``).
+
+    Returns ``(y, converged, evaluations)``; converged when the update is below
+    ``tol (|y| + x_floor)``.
+    """
+    n = ya.size - 1
+    yp = ya + s * d
+    y = yp.copy()
+    A = np.empty((n + 1, n + 1))
+    for k in range(1, max_iter + 1):
+        r, Jx, Jl = system.linearize(y[:n], y[n], True)
+        A[:n, :n] = Jx
+        A[:n, n] = Jl
+        A[n] = d
+        dy = np.linalg.solve(A, -np.append(r, np.dot(d, y - yp)))
+        y = y + dy
+        if np.linalg.norm(dy) <= tol * (np.linalg.norm(y) + x_floor):
+            return y, True, k
+    return y, False, max_iter
+
+
 def _locate_by_chord(system, left, right, options, evals, max_iter: int = 60):
     """Fallback: regula falsi (Illinois) on d lam / ds along the chord between the two points.
 
@@ -120,21 +145,10 @@ def _locate_by_chord(system, left, right, options, evals, max_iter: int = 60):
 
     def corrected(s):
         nonlocal evals
-        yp = ya + s * d
-        y = yp.copy()
-        for _ in range(30):
-            r, Jx, Jl = system.linearize(y[:n], y[n], True)
-            evals += 1
-            A = np.zeros((n + 1, n + 1))
-            A[:n, :n] = Jx
-            A[:n, n] = Jl
-            A[n] = d
-            dy = np.linalg.solve(A, -np.append(r, np.dot(d, y - yp)))
-            y = y + dy
-            if np.linalg.norm(dy) <= 1e-13 * (np.linalg.norm(y) + options.x_floor):
-                break
+        y, _, k = correct_on_chord(system, ya, d, s, tol=1e-13, x_floor=options.x_floor, max_iter=30)
         r, Jx, Jl = system.linearize(y[:n], y[n], True)
-        evals += 1
+        evals += k + 1
+        A = np.empty((n + 1, n + 1))
         A[:n, :n] = Jx
         A[:n, n] = Jl
         A[n] = d
@@ -148,7 +162,7 @@ def _locate_by_chord(system, left, right, options, evals, max_iter: int = 60):
     y, t = ya, t0
     prev = None
     for _ in range(max_iter):
-        s = (a * fb - b * fa) / (fb - fa)
+        s = falsi_point(a, fa, b, fb)
         y, fs, t = corrected(s)
         # converge on the test function itself: near a turning point lam varies only
         # quadratically with the chord parameter, the other unknowns linearly
@@ -157,15 +171,6 @@ def _locate_by_chord(system, left, right, options, evals, max_iter: int = 60):
             return FoldPoint(y[:n], float(y[n]), nv, float(abs(y[n] - prev)) if prev is not None else 0.0,
                              "located", evals)
         prev = y[n]
-        if fs * fb > 0:
-            b, fb = s, fs
-            if side == -1:
-                fa *= 0.5
-            side = -1
-        else:
-            a, fa = s, fs
-            if side == 1:
-                fb *= 0.5
-            side = 1
+        a, fa, b, fb, side = illinois_update(a, fa, b, fb, s, fs, side)
     nv = t[:n] / np.linalg.norm(t[:n])
     return FoldPoint(y[:n], float(y[n]), nv, float(abs(l1 - l0)), "bracketed", evals)

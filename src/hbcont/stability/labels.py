@@ -21,7 +21,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..continuation.folds import correct_on_chord
 from ..options import ContinuationOptions, StabilityOptions
+from ..solvers.bracket import falsi_point, illinois_update
 from .hill import floquet_exponents_batch, floquet_multipliers
 from .monodromy import fastest_frequency, mean_matrix, monodromy_multipliers
 
@@ -144,32 +146,14 @@ def _test_value(mu, kind):
     return float(np.max(pos) - 1.0) if pos.size else -1.0
 
 
-def _correct_on_chord(system, ya, yb, s, copts):
-    """Point of the branch on the hyperplane orthogonal to the chord at ya + s (yb - ya)."""
-    n = ya.size - 1
-    d = yb - ya
-    yp = ya + s * d
-    y = yp.copy()
-    for _ in range(copts.max_iter * 2):
-        r, Jx, Jl = system.linearize(y[:n], y[n], True)
-        A = np.empty((n + 1, n + 1))
-        A[:n, :n] = Jx
-        A[:n, n] = Jl
-        A[n] = d
-        dy = np.linalg.solve(A, -np.append(r, np.dot(d, y - yp)))
-        y = y + dy
-        if np.linalg.norm(dy) <= copts.xtol * (np.linalg.norm(y) + copts.x_floor):
-            return y, True
-    return y, False
-
-
 def _locate(system, ya, yb, kind, options, copts, mu_a, mu_b):
     """Regula falsi (Illinois variant) on the test function along the chord ya -> yb.
 
     ``mu_a``, ``mu_b``: the multipliers already known at the two branch points (the ends of the chord).
     """
     def test(s):
-        y, _ = _correct_on_chord(system, ya, yb, s, copts)
+        y, _, _ = correct_on_chord(system, ya, yb - ya, s, tol=copts.xtol, x_floor=copts.x_floor,
+                                   max_iter=2 * copts.max_iter)
         return _test_value(point_multipliers(system, y[:-1], y[-1], options), kind), y
 
     a, b = 0.0, 1.0
@@ -180,20 +164,11 @@ def _locate(system, ya, yb, kind, options, copts, mu_a, mu_b):
     side = 0
     y = y_a
     for _ in range(80):
-        s = (a * fb - b * fa) / (fb - fa)
+        s = falsi_point(a, fa, b, fb)
         fs, y = test(s)
         if fs == 0.0:
             return y, "located", 0.0
-        if fs * fb > 0:
-            b, fb = s, fs
-            if side == -1:
-                fa *= 0.5
-            side = -1
-        else:
-            a, fa = s, fs
-            if side == 1:
-                fb *= 0.5
-            side = 1
+        a, fa, b, fb, side = illinois_update(a, fa, b, fb, s, fs, side)
         if abs(b - a) <= options.locate_tol:
             return y, "located", abs(b - a)
     return y, "bracketed", abs(b - a)
