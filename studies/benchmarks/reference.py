@@ -25,6 +25,25 @@ C, G, F = 0.04, 1.0, 0.3
 
 
 # ----------------------------------------------------------------- closed form (H = 1)
+
+def _fd_newton(fun, z, tol, max_iter, check):
+    """Newton with a central-difference Jacobian; converged when the update of z[:check] is below
+    tol (relative).  Returns z, or None without convergence."""
+    for _ in range(max_iter):
+        f = fun(z)
+        n = z.size
+        Jz = np.empty((n, n))
+        for j in range(n):
+            h = 1e-6 * max(1.0, abs(z[j]))
+            e = np.zeros(n)
+            e[j] = h
+            Jz[:, j] = (fun(z + e) - fun(z - e)) / (2 * h)
+        dz = np.linalg.solve(Jz, -f)
+        z = z + dz
+        if np.max(np.abs(dz[:check])) <= tol * max(1.0, np.max(np.abs(z[:check]))):
+            return z
+    return None
+
 def _cubic(w):
     """Coefficients of the cubic in u: 0.5625 u^3 + 1.5 a u^2 + (a^2 + b^2) u - F^2."""
     a, b = 1.0 - w * w, C * w
@@ -176,19 +195,9 @@ def hb_fold(H, c0, w0, tol=1e-13, max_iter=60):
         c, w, phi = z[:nb], z[nb], z[nb + 1:]
         return np.concatenate([hb.residual(c, w), hb.jacobian(c, w) @ phi, [lvec @ phi - 1.0]])
 
-    for _ in range(max_iter):
-        f = fun(z)
-        n = z.size
-        Jz = np.empty((n, n))
-        for j in range(n):
-            h = 1e-6 * max(1.0, abs(z[j]))
-            e = np.zeros(n)
-            e[j] = h
-            Jz[:, j] = (fun(z + e) - fun(z - e)) / (2 * h)
-        dz = np.linalg.solve(Jz, -f)
-        z = z + dz
-        if np.max(np.abs(dz)) <= tol * max(1.0, np.max(np.abs(z))):
-            return z[:nb], float(z[nb])
+    z = _fd_newton(fun, z, tol, max_iter, z.size)
+    if z is not None:
+        return z[:nb], float(z[nb])
     raise RuntimeError("reference fold Newton did not converge")
 
 
@@ -245,17 +254,7 @@ def hb_peak(H, c0, w0, tol=1e-13, max_iter=60):
         return np.concatenate([hb.residual(c, w), full_jac(c, w) @ t, [lvec @ t - 1.0],
                                [(c[1] * t[1] + c[2] * t[2]) / a]])
 
-    for _ in range(max_iter):
-        f = fun(z)
-        n = z.size
-        Jz = np.empty((n, n))
-        for j in range(n):
-            h = 1e-6 * max(1.0, abs(z[j]))
-            e = np.zeros(n)
-            e[j] = h
-            Jz[:, j] = (fun(z + e) - fun(z - e)) / (2 * h)
-        dz = np.linalg.solve(Jz, -f)
-        z = z + dz
-        if np.max(np.abs(dz[: nb + 1])) <= tol * max(1.0, np.max(np.abs(z[: nb + 1]))):
-            return z[:nb], float(z[nb])
+    z = _fd_newton(fun, z, tol, max_iter, nb + 1)
+    if z is not None:
+        return z[:nb], float(z[nb])
     raise RuntimeError("reference peak Newton did not converge")
