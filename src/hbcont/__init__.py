@@ -15,7 +15,14 @@ __version__ = "0.1.0"
 from .branch import Branch, Table  # noqa: E402
 from .config import Config, load_config  # noqa: E402
 from .errors import ConvergenceError, InputError, Termination  # noqa: E402
-from .api import build_model, build_system, compare, fold_curves, ramp, resume, solve, sweep, timesim, trace  # noqa: E402
+from .problem import System, build_model, build_system  # noqa: E402
+from .analyses.compare import compare  # noqa: E402
+from .analyses.fold_curves import fold_curves  # noqa: E402
+from .analyses.point import solve  # noqa: E402
+from .analyses.resume import resume  # noqa: E402
+from .analyses.sweep import sweep  # noqa: E402
+from .analyses.timesim import ramp, timesim  # noqa: E402
+from .analyses.trace import trace  # noqa: E402
 
 
 def save(branches, path, *, config_text=None, append=False):
@@ -31,8 +38,14 @@ def load(path, name=None):
 
 
 def study(source, *, executor=None, workers=None, should_stop=None, resume=None, on_case=None):
-    """Run a parameter study (a grid of config variants) in parallel; see :mod:`hbcont.parameter_study`."""
-    from .parameter_study import study as _study
+    """Run a parameter study (a grid of config variants) in parallel; see :mod:`hbcont.parametric`.
+
+    ``resume``: an earlier :class:`~hbcont.parametric.result.StudyResult` or the path of its HDF5 file.
+    """
+    from .parametric.result import StudyResult
+    from .parametric.run import study as _study
+    if resume is not None and not isinstance(resume, StudyResult):
+        resume = load_study(resume)
     return _study(source, executor=executor, workers=workers, should_stop=should_stop, resume=resume,
                   on_case=on_case)
 
@@ -55,5 +68,5 @@ def load_all(path):
     return _load_all(path)
 
 
-__all__ = ["Branch", "Table", "Config", "load_config", "ConvergenceError", "InputError", "Termination",
+__all__ = ["Branch", "Table", "Config", "load_config", "ConvergenceError", "InputError", "Termination", "System",
            "build_model", "build_system", "compare", "fold_curves", "ramp", "timesim", "resume", "solve", "sweep", "trace", "save", "load", "load_all", "study", "save_study", "load_study", "__version__"]

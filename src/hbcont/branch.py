@@ -10,6 +10,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .errors import FileFormatError, Termination
+
 #: per-point arrays of a branch, in storage order (all optional but omega/coefficients)
 POINT_ARRAYS = ("amplitude", "peak", "E_k", "P_in", "P_a", "P_fluid", "balance",
                 "stable", "multipliers", "newton_iterations", "param_value")
@@ -99,8 +101,12 @@ class Branch:
     folds, bifurcations, jumps : Table
         Special points (``jumps`` for naive sweeps).
     attrs : dict
-        Scalars: harmonics, p, q, Omega0, power_scale, termination, message,
-        counters and the options used.
+        Scalars: harmonics, p, q, Omega0, power_scale, message, counters and
+        the options used.
+    termination : Termination or None
+        Why the computation stopped (None for a branch of unknown origin).  A
+        ``"termination"`` entry passed in ``attrs`` (as the HDF5 reader and older
+        callers do) is moved here.
     """
 
     name: str
@@ -113,6 +119,19 @@ class Branch:
     jumps: Table = field(default_factory=_jumps_empty)
     cusps: Table = field(default_factory=_cusps_empty)
     attrs: dict = field(default_factory=dict)
+    termination: Termination | None = None
+
+    def __post_init__(self):
+        self.attrs = dict(self.attrs)
+        stored = self.attrs.pop("termination", None)
+        value = self.termination if self.termination is not None else stored
+        if value is not None and not isinstance(value, Termination):
+            try:
+                value = Termination(str(value))
+            except ValueError:
+                raise FileFormatError(f"branch {self.name!r} termination", value,
+                                      f"use one of {[t.value for t in Termination]}") from None
+        self.termination = value
 
     def __getattr__(self, name):
         arrays = self.__dict__.get("arrays", {})
@@ -125,9 +144,62 @@ class Branch:
     def __len__(self):
         return int(np.size(self.omega))
 
-    @property
-    def termination(self) -> str:
-        return self.attrs.get("termination", "")
+    # ------------------------------------------------------------ building and slicing
+    @classmethod
+    def from_solutions(cls, system, lam, xs, *, name: str, kind: str, attrs: dict | None = None,
+                       termination: Termination | None = None, **tables) -> "Branch":
+        """A branch of the solutions ``xs`` at parameters ``lam`` of a system (:class:`hbcont._typing.System`).
+
+        The per-point arrays come from ``system.observables_batch``, the coefficients from
+        ``system.coefficients``, the attributes from ``system.attrs()`` updated by ``attrs``.
+        """
+        lam = np.asarray(lam, dtype=float)
+        arrays = system.observables_batch(lam, np.asarray(xs).reshape(len(lam), system.n_unknowns))
+        width = np.size(system.coefficients(np.zeros(system.n_unknowns)))
+        coeffs = np.array([system.coefficients(x) for x in xs]).reshape(len(lam), width)
+        all_attrs = system.attrs()
+        all_attrs.update(attrs or {})
+        return cls(name=name, kind=kind, omega=lam, coefficients=coeffs, arrays=arrays, attrs=all_attrs,
+                   termination=termination, **tables)
+
+    def concatenate(self, other: "Branch") -> "Branch":
+        """This branch followed by ``other`` without its first point (which repeats this branch's last).
+
+        Arrays present in both are joined, the special-point tables appended (indices of
+        ``other`` shifted), attributes and termination taken from ``other``, jumps from this one.
+        """
+        n = len(self)
+        arrays = {k: np.concatenate([v, other.arrays[k][1:]]) for k, v in self.arrays.items() if k in other.arrays}
+
+        def cat(t1, t2, shift):
+            cols = {}
+            for c, v in t1.columns.items():
+                w = t2.columns.get(c, np.zeros(0, v.dtype))
+                cols[c] = np.concatenate([v, w + shift if c == "index" else w])
+            return Table(**cols)
+
+        attrs = dict(other.attrs)
+        attrs["counters"] = dict(other.attrs.get("counters", {}))
+        return Branch(name=self.name, kind=self.kind, omega=np.concatenate([self.omega, other.omega[1:]]),
+                      coefficients=np.concatenate([self.coefficients, other.coefficients[1:]]), arrays=arrays,
+                      folds=cat(self.folds, other.folds, n - 1),
+                      bifurcations=cat(self.bifurcations, other.bifurcations, n - 1),
+                      jumps=self.jumps, attrs=attrs, termination=other.termination)
+
+    def without_stability(self) -> "Branch":
+        """The branch minus its stability data and the inserted bifurcation points (folds are kept)."""
+        keep = np.ones(len(self), dtype=bool)
+        for row in self.bifurcations.rows():
+            if row["kind"] != "fold":
+                keep[int(row["index"])] = False
+        idx_map = np.cumsum(keep) - 1
+        arrays = {k: v[keep] for k, v in self.arrays.items() if k not in ("stable", "multipliers")}
+        folds = self.folds.columns
+        if len(folds.get("omega", [])):
+            folds["index"] = idx_map[folds["index"].astype(int)]
+        return Branch(name=self.name, kind=self.kind, omega=self.omega[keep], coefficients=self.coefficients[keep],
+                      arrays=arrays, folds=Table(**folds) if len(folds.get("omega", [])) else self.folds,
+                      jumps=self.jumps, attrs=dict(self.attrs), termination=self.termination)
 
     @property
     def message(self) -> str:
@@ -135,7 +207,8 @@ class Branch:
 
     @property
     def success(self) -> bool:
-        return self.attrs.get("termination") in ("reached-end", "event")
+        """:attr:`Termination.success` of the branch's termination (False when unknown)."""
+        return self.termination is not None and self.termination.success
 
     def piece_starts(self) -> list:
         """Indices where the branch's disconnected pieces start ([0] for one connected curve)."""
@@ -210,8 +283,9 @@ class Branch:
         """Plain-data description used by ``hbcont info`` and the CLI summary."""
         out = {"name": self.name, "kind": self.kind, "points": len(self),
                "omega_range": [float(np.min(self.omega)), float(np.max(self.omega))] if len(self) else None}
-        out.update({k: v for k, v in self.attrs.items() if k in (
-            "harmonics", "p", "q", "termination", "message", "Omega0", "power_scale")})
+        out.update({k: v for k, v in self.attrs.items() if k in ("harmonics", "p", "q")})
+        out["termination"] = None if self.termination is None else self.termination.value
+        out.update({k: v for k, v in self.attrs.items() if k in ("message", "Omega0", "power_scale")})
         if self.amplitude is not None and len(self):
             i = int(np.argmax(self.amplitude))
             out["max_amplitude"] = {"omega": float(self.omega[i]), "amplitude": float(self.amplitude[i])}

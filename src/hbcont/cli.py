@@ -212,7 +212,7 @@ class _Interrupted(Exception):
 
 
 def cmd_trace(args, stop):
-    from . import api
+    import hbcont as api
     if args.resume:
         from .io.hdf5 import load
         ignored = [flag for flag, v in (("CONFIG", args.config), ("--harmonics", args.harmonics),
@@ -239,7 +239,7 @@ def cmd_trace(args, stop):
 
 
 def cmd_folds(args, stop):
-    from . import api
+    import hbcont as api
     from .io.hdf5 import save
     _check_output(args.output)
     cfg = api.load_config(args.config)
@@ -263,7 +263,7 @@ def cmd_folds(args, stop):
 
 
 def cmd_timesim(args, stop):
-    from . import api
+    import hbcont as api
     _check_output(args.output)
     b = _run_branch(lambda st: api.timesim(args.config, args.omega, harmonics=args.harmonics,
                                            start="hb" if args.from_hb else "rest",
@@ -273,7 +273,7 @@ def cmd_timesim(args, stop):
 
 
 def cmd_ramp(args, stop):
-    from . import api
+    import hbcont as api
     _check_output(args.output)
     b = _run_branch(lambda st: api.ramp(args.config, args.direction, rate=args.rate, name=args.name,
                                         start="rest" if args.from_rest else "hb",
@@ -286,7 +286,7 @@ def cmd_ramp(args, stop):
 
 
 def cmd_compare(args, stop):
-    from . import api
+    import hbcont as api
     from .io.hdf5 import save
     _check_output(args.output)
     if args.figure:
@@ -317,7 +317,7 @@ def cmd_compare(args, stop):
 
 
 def cmd_sweep(args, stop):
-    from . import api
+    import hbcont as api
     _check_output(args.output)
     b = _run_branch(lambda st: api.sweep(args.config, args.direction, args.step, name=args.name,
                                          harmonics=args.harmonics, omega_min=args.omega_min,
@@ -326,7 +326,7 @@ def cmd_sweep(args, stop):
 
 
 def cmd_run(args, stop):
-    from . import api
+    import hbcont as api
     from .plotting import plot_overview
     import matplotlib
     matplotlib.use("Agg")
@@ -349,7 +349,7 @@ def cmd_run(args, stop):
 
 def cmd_study(args, stop):
     from .io.hdf5 import load_study, save_study
-    from .parameter_study import StudyResult, parse_study, study
+    from .parametric import StudyResult, parse_study, study
     _check_output(args.output)
     spec = parse_study(args.study)
     output = Path(args.output)

@@ -14,7 +14,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
-from .errors import InputError, as_int, as_real
+from .checks import integer, real
+from .errors import InputError
 
 # --------------------------------------------------------------- validators
 
@@ -109,9 +110,9 @@ MODELS = tuple(SECTIONS)
 
 def _check_value(name: str, key: Key, value):
     if key.kind is float:
-        value = as_real(name, value, key.allowed)
+        value = real(name, value, key.allowed)
     elif key.kind is int:
-        value = as_int(name, value, key.allowed)
+        value = integer(name, value, key.allowed)
     elif key.kind is str:
         if not isinstance(value, str):
             raise InputError(name, value, f"expected a string; {key.allowed}")

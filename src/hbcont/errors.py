@@ -26,31 +26,6 @@ class InputError(ValueError):
         super().__init__(f"{field}: {value!r} is not allowed; {allowed}")
 
 
-def as_real(field: str, value, allowed: str) -> float:
-    """``value`` as a finite float (numpy scalars welcome, bools not), else :class:`InputError`."""
-    import numbers
-    import math
-
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise InputError(field, value, f"expected a number; {allowed}")
-    try:
-        v = float(value)
-    except (OverflowError, ValueError):
-        raise InputError(field, value, allowed) from None
-    if not math.isfinite(v):
-        raise InputError(field, value, allowed)
-    return v
-
-
-def as_int(field: str, value, allowed: str) -> int:
-    """``value`` as an int (numpy integers welcome, bools and floats not), else :class:`InputError`."""
-    import numbers
-
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        raise InputError(field, value, f"expected an integer; {allowed}")
-    return int(value)
-
-
 class FileFormatError(InputError):
     """An HDF5 file that is not an hbcont file, or has a wrong schema."""
 
@@ -63,8 +38,13 @@ class ConvergenceError(RuntimeError):
         self.partial = partial
 
 
-class Termination(enum.Enum):
-    """Why a branch computation (sweep, continuation, ...) stopped."""
+class Termination(enum.StrEnum):
+    """Why a branch computation (sweep, continuation, ramp, time simulation, ...) stopped.
+
+    A ``str`` enum: a member equals its value (``Termination.REACHED_END == "reached-end"``),
+    which is what HDF5 files store.  :attr:`success` is the one definition of a
+    successful run used everywhere (branches, the CLI, studies).
+    """
 
     REACHED_END = "reached-end"
     LEFT_WINDOW = "left-window"
@@ -75,10 +55,21 @@ class Termination(enum.Enum):
     UNBOUNDED = "unbounded"
     USER_STOP = "user-stop"
     EVENT = "event"
+    INTEGRATION_FAILED = "integration-failed"
+    SETTLE_FAILED = "settle-failed"
+    MAX_PERIODS = "max-periods"
+    SUBHARMONIC = "subharmonic"
 
     @property
     def success(self) -> bool:
-        return self in (Termination.REACHED_END, Termination.LEFT_WINDOW, Termination.EVENT)
+        """The computation did what was asked: it reached the end of its range (or of the
+        window, on the side it started from), or stopped at a requested event."""
+        return self in _SUCCESS
+
+    @property
+    def failed(self) -> bool:
+        """A numerical failure (not a success and not a stop the user asked for)."""
+        return not self.success and self is not Termination.USER_STOP
 
     @property
     def advice(self) -> str:
@@ -110,4 +101,123 @@ _ADVICE = {
     ),
     Termination.USER_STOP: "stopped by the user (interrupt or callback); resume from the saved file",
     Termination.EVENT: "stopped at a requested event",
+    Termination.INTEGRATION_FAILED: "the time integration failed; tighten rtol/atol, set max_step, or use method='Radau'",
+    Termination.SETTLE_FAILED: (
+        "the start did not reach a steady state; raise settle_max_periods or settle_tol, or start from a "
+        "harmonic-balance solution"
+    ),
+    Termination.MAX_PERIODS: (
+        "the time integration did not become periodic within max_periods; start from a harmonic-balance "
+        "solution or raise max_periods"
+    ),
+    Termination.SUBHARMONIC: (
+        "the response settled on an orbit whose period is a multiple of the forcing period (a subharmonic)"
+    ),
+}
+_SUCCESS = frozenset({Termination.REACHED_END, Termination.LEFT_WINDOW, Termination.EVENT})
+
+
+class SteadyStateStatus(enum.Enum):
+    """Outcome of :func:`steady_state`."""
+
+    CONVERGED = "converged"
+    SUBHARMONIC = "subharmonic"
+    MAX_PERIODS = "max-periods"
+    INTEGRATION_FAILED = "integration-failed"
+
+    @property
+    def success(self) -> bool:
+        return self is SteadyStateStatus.CONVERGED
+
+    @property
+    def termination(self) -> Termination:
+        """The branch termination of this outcome (``converged`` is ``reached-end``)."""
+        return Termination.REACHED_END if self is SteadyStateStatus.CONVERGED else Termination(self.value)
+
+    @property
+    def advice(self) -> str:
+        return _STEADY_STATE_STATUS_ADVICE[self]
+
+
+_STEADY_STATE_STATUS_ADVICE = {
+    SteadyStateStatus.CONVERGED: "the period-end state stopped changing",
+    SteadyStateStatus.SUBHARMONIC: (
+        "the response is periodic with a multiple of the forcing period (a subharmonic orbit, which "
+        "the harmonic balance in multiples of Omega cannot represent); the analysed period is one of "
+        "several different ones, start elsewhere (e.g. state_from_hb) to reach the primary response"
+    ),
+    SteadyStateStatus.MAX_PERIODS: (
+        "increase max_periods, start from a harmonic-balance solution (state_from_hb), or loosen tol; "
+        "a contraction near 1 means a lightly damped transient, a change that does not shrink means "
+        "the response is not periodic with the forcing period (subharmonic, quasi-periodic or chaotic)"
+    ),
+    SteadyStateStatus.INTEGRATION_FAILED: "tighten rtol/atol, set max_step, or use method='Radau'",
+}
+
+
+class RampStatus(enum.Enum):
+    """Outcome of :func:`ramp`."""
+
+    COMPLETED = "completed"
+    SETTLE_FAILED = "settle-failed"
+    INTEGRATION_FAILED = "integration-failed"
+
+    @property
+    def success(self) -> bool:
+        return self is RampStatus.COMPLETED
+
+    @property
+    def termination(self) -> Termination:
+        """The branch termination of this outcome (``completed`` is ``reached-end``)."""
+        return Termination.REACHED_END if self is RampStatus.COMPLETED else Termination(self.value)
+
+    @property
+    def advice(self) -> str:
+        return _RAMP_STATUS_ADVICE[self]
+
+
+_RAMP_STATUS_ADVICE = {
+    RampStatus.COMPLETED: "the ramp reached its end frequency",
+    RampStatus.SETTLE_FAILED: (
+        "the start at Omega_a did not reach a steady state; raise settle_max_periods or settle_tol, "
+        "or pass initial_state (e.g. state_from_hb of a harmonic-balance solution)"
+    ),
+    RampStatus.INTEGRATION_FAILED: "tighten rtol/atol, set max_step, or use method='Radau'",
+}
+
+
+class ShootingStatus(enum.Enum):
+    """Outcome of :func:`shooting`."""
+
+    CONVERGED = "converged"
+    MAX_ITER = "max-iterations"
+    SINGULAR = "singular"
+    DIVERGED = "diverged"
+    INTEGRATION_FAILED = "integration-failed"
+
+    @property
+    def success(self) -> bool:
+        return self is ShootingStatus.CONVERGED
+
+    @property
+    def advice(self) -> str:
+        return _SHOOTING_STATUS_ADVICE[self]
+
+
+_SHOOTING_STATUS_ADVICE = {
+    ShootingStatus.CONVERGED: "the period map returns to the initial state",
+    ShootingStatus.MAX_ITER: (
+        "increase max_iter, start from a harmonic-balance solution with more harmonics, or loosen tol "
+        "(a residual that stalls above tol means integration noise: tighten rtol/atol); near a fold "
+        "M - I is nearly singular and Newton slows down"
+    ),
+    ShootingStatus.SINGULAR: (
+        "M - I is singular: a multiplier equals +1 (the point is a fold or branch point); move away "
+        "from it along the branch"
+    ),
+    ShootingStatus.DIVERGED: (
+        "the Newton iterates left the basin (non-finite or growing residual); start from a better "
+        "harmonic-balance solution (more harmonics) or from a point farther from a fold"
+    ),
+    ShootingStatus.INTEGRATION_FAILED: "tighten rtol/atol, set max_step, or use method='Radau'",
 }

@@ -40,6 +40,10 @@ def ship_q2_h1():
     return out
 
 
+def ship_paper_h1():
+    return _trace(PAPER, harmonics=1, method="paper")
+
+
 def ship_q2_h7():
     return _trace(PAPER, harmonics=7)
 
@@ -61,5 +65,5 @@ def _pq_case(p, q):
     return case
 
 
-CASES = {f.__name__: f for f in (duffing_h1, duffing_h5, ship_q2_h1, ship_q2_h7, rigid_q2_h7, duffing_fold_curve)}
+CASES = {f.__name__: f for f in (duffing_h1, duffing_h5, ship_q2_h1, ship_paper_h1, ship_q2_h7, rigid_q2_h7, duffing_fold_curve)}
 CASES.update({c.__name__: c for c in (_pq_case(p, q) for p, q in PQ_GRID)})

@@ -38,7 +38,7 @@ def assert_close(name, got, ref):
 
 def compare_branch(where, got, ref):
     assert got.kind == ref.kind, where
-    assert got.attrs.get("termination") == ref.attrs.get("termination"), f"{where}: termination"
+    assert str(got.termination) == str(ref.termination), f"{where}: termination"
     assert len(got) == len(ref), f"{where}: {len(got)} points, reference {len(ref)}"
     assert_close(f"{where}/omega", got.omega, ref.omega)
     assert_close(f"{where}/coefficients", got.coefficients, ref.coefficients)

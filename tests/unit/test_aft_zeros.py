@@ -64,7 +64,7 @@ def test_a_pair_of_zeros_inside_one_grid_cell_is_found(H):
 
 
 def test_grazing_margin_measures_how_close_an_extremum_comes_to_zero():
-    from hbcont.hb.aft import grazing_margin
+    from hbcont.hb.signals import grazing_margin
 
     b = HarmonicBasis(3, 0)
     for eps in (1e-2, 1e-5, 1e-8):

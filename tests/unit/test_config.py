@@ -32,12 +32,12 @@ def _source(cfg, tmp_path):
 def test_sweep_raises_input_error(name, tmp_path, monkeypatch):
     cfg, must = BAD_CONFIGS[name]
     # computing anything would be a failure of "rejected before any computation"
-    import hbcont.api
+    import hbcont.analyses.sweep
 
     def no_compute(*a, **k):
         raise AssertionError("a computation started for a bad config")
 
-    monkeypatch.setattr(hbcont.api, "natural_sweep", no_compute, raising=False)
+    monkeypatch.setattr(hbcont.analyses.sweep, "natural_sweep", no_compute)
     with pytest.raises(hbcont.InputError) as info:
         hbcont.sweep(_source(cfg, tmp_path), "up", step=0.01)
     msg = str(info.value)

@@ -3,12 +3,12 @@ import numpy as np
 import pytest
 
 import hbcont
-import hbcont.api as api
+import hbcont.problem as api
 from hbcont.options import StabilityOptions
 from hbcont.stability.hill import (floquet_exponents, floquet_exponents_batch, hill_matrices_real, hill_matrix,
                                    hill_matrix_real)
-from hbcont.stability.labels import point_multipliers, points_multipliers
-from hbcont.stability.periodic import PeriodicLinearSystem
+from hbcont.stability.multipliers import point_multipliers, points_multipliers
+from hbcont.hb.variational import PeriodicLinearSystem
 
 
 def random_system(rng, n=4, terms=3, H=3, Omega=None, even_only=False):
@@ -81,7 +81,7 @@ def test_branch_multipliers_equal_point_by_point_on_duffing(H):
     system = api.build_system(hbcont.load_config(cfg))
     xs = [system.from_coefficients(c) for c in b.coefficients]
     opts = StabilityOptions()
-    batch = points_multipliers(system, xs, b.omega, opts, chunk=16)
+    batch = points_multipliers(system, xs, b.omega, opts.replace(hill_chunk=16))
     single = [point_multipliers(system, x, w, opts) for x, w in zip(xs, b.omega)]
     unstable = 0
     for mb, ms in zip(batch, single):

@@ -5,7 +5,7 @@ import numpy as np
 
 from hbcont.stability.hill import is_half_wave_symmetric
 from hbcont.stability.monodromy import monodromy, monodromy_multipliers
-from hbcont.stability.periodic import PeriodicLinearSystem
+from hbcont.hb.variational import PeriodicLinearSystem
 
 PAPER = Path(__file__).resolve().parents[2] / "studies" / "paper" / "paper.toml"
 
@@ -47,7 +47,7 @@ def test_exact_coefficients_equal_the_fourier_series_where_it_is_exact():
     from dataclasses import replace
 
     import hbcont
-    import hbcont.api as api
+    import hbcont.problem as api
 
     duffing = {"model": "duffing", "duffing": {"damping": 0.04, "cubic": 1.0, "force": 0.3},
                "analysis": {"harmonics": 3, "omega_min": 0.5, "omega_max": 3.0}}

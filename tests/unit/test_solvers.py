@@ -83,6 +83,9 @@ class _Fold:
     def initial_guess(self, lam):
         return np.array([-2.5 if lam < 0 else 2.5])
 
+    def candidate_starts(self, lam):  # the protocol of natural_sweep (hbcont._typing.StartingResidual)
+        return [self.initial_guess(lam)]
+
 
 def test_natural_sweep_jumps_at_the_fold():
     """Up in lam from -4 on the lower branch x < -1: it ends at the fold lam = 2 and jumps."""

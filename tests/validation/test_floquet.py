@@ -1,4 +1,4 @@
-"""Floquet multipliers by shooting (hbcont.stability.floquet) against exact values and Hill's method.
+"""Floquet multipliers by shooting (hbcont.stability.shooting) against exact values and Hill's method.
 
 Reference values and the distances excluded around bifurcations are measured
 in ``studies/stability`` (``docs/stability.md``); in short:
@@ -27,17 +27,17 @@ import numpy as np
 import pytest
 
 import hbcont
-from hbcont.api import build_system
+from hbcont.problem import build_system
 from hbcont.errors import ConvergenceError, InputError
 from hbcont.hb.ship_residual import ShipHarmonicBalance
 from hbcont.models import IsolatorParameters, ShipModel
 from hbcont.solvers.newton import newton
-from hbcont.stability.floquet import (ShootingOptions, ShootingStatus, crossing_kind, floquet_multipliers_shooting,
+from hbcont.stability import (ShootingOptions, ShootingStatus, crossing_kind, floquet_multipliers_shooting,
                                       locate_stability_change, multiplier_distance, shooting)
-from hbcont.stability.labels import point_multipliers
+from hbcont.stability.multipliers import point_multipliers
 from hbcont.options import StabilityOptions
 from hbcont.timedomain import as_ode
-from hbcont.timedomain.steady_state import frequency_field, integrate, ivp_settings
+from hbcont.timedomain.integrate import frequency_field, integrate, ivp_settings
 
 DUFFING = {"model": "duffing", "duffing": {"damping": 0.04, "cubic": 1.0, "force": 0.3},
            "analysis": {"omega_min": 0.5, "omega_max": 3.0}}

@@ -4,7 +4,7 @@ import pytest
 from scipy.optimize import brentq
 
 import hbcont
-from hbcont.api import resume
+from hbcont import resume
 
 DUFFING = {"model": "duffing",
            "duffing": dict(mass=1.0, damping=0.04, stiffness=1.0, cubic=1.0, force=0.3),

@@ -37,6 +37,7 @@ from hbcont.hb.mdof_residual import MDOFHarmonicBalance  # noqa: E402
 from hbcont.models.mdof import Element, MDOFModel  # noqa: E402
 from hbcont.models.nonlinear import Cubic, PowerLaw  # noqa: E402
 from hbcont.options import ContinuationOptions  # noqa: E402
+from hbcont.postprocess.power import mdof_power_flow  # noqa: E402
 
 from conftest import PAPER_CONFIG  # noqa: E402  (tests/ is on sys.path)
 
@@ -209,7 +210,7 @@ def test_random_mdof_system_closes_power_balance_or_fails_cleanly(case):
     for x, w in zip(res.x, res.lam):
         r = hb.residual(x, w)
         assert np.max(np.abs(r)) <= 1e-8 * max(1.0, np.max(np.abs(x))), f"{what}: |R| = {np.max(np.abs(r)):.1e} at {w}"
-        pf = hb.power_flow(x, w)
+        pf = mdof_power_flow(hb, x, w)
         scale = max(abs(pf["P_in"]), abs(pf["P_a"]) + abs(pf["P_fluid"]), 1e-300)
         gap = abs(pf["P_in"] - pf["P_a"] - pf["P_fluid"]) / scale
         assert gap < BALANCE_TOL, f"{what}: power balance {gap:.1e} at Omega = {w:.6g}"

@@ -384,6 +384,9 @@ class Line:
     def initial_guess(self, lam):
         return np.array([0.0])
 
+    def candidate_starts(self, lam):  # the protocol of natural_sweep (hbcont._typing.StartingResidual)
+        return [self.initial_guess(lam)]
+
 
 @pytest.mark.parametrize("where,value", [("residual", np.nan), ("residual", np.inf), ("jacobian", np.nan)])
 def test_non_finite_values_stop_continuation_cleanly(where, value):
@@ -464,6 +467,9 @@ class Blowup:
 
     def initial_guess(self, lam):
         return np.array([1.0])
+
+    def candidate_starts(self, lam):  # the protocol of natural_sweep (hbcont._typing.StartingResidual)
+        return [self.initial_guess(lam)]
 
 
 def test_solution_running_to_infinity_stops_with_a_status():
@@ -883,13 +889,11 @@ def test_plot_of_a_file_without_branches(cli, files, tmp_path):
 @pytest.fixture
 def no_computation(monkeypatch):
     """Make any computation fail loudly: bad input must be rejected before it starts."""
-    import hbcont.api
-
     def refuse(*a, **k):
         raise AssertionError("a computation started before the bad input was rejected")
 
     for name in ("trace", "sweep", "compare"):
-        monkeypatch.setattr(hbcont.api, name, refuse)
+        monkeypatch.setattr(hbcont, name, refuse)
 
 
 def test_bad_branch_name_rejected_before_computing(cli, files, tmp_path, no_computation):
@@ -1023,9 +1027,9 @@ def test_model_building_blocks_reject_bad_values():
 def test_a_grazing_point_of_a_q_below_1_spring_is_named_and_the_window_is_traced_from_both_ends():
     """Paper ship, q = 0.5, H = 7: near Omega = 1.08 the relative displacement grazes zero, where the
     residual is not differentiable; the run says so and traces the rest of the window from Omega_max."""
-    from hbcont.hb.aft import grazing_margin
+    from hbcont.hb.signals import grazing_margin
 
-    import hbcont.api
+    import hbcont.problem
 
     cfg = hbcont.load_config(PAPER_TOML).set_value("isolator.q", 0.5).with_overrides(harmonics=7)
     b = hbcont.trace(cfg, raise_on_failure=False, stability=False)
@@ -1035,6 +1039,6 @@ def test_a_grazing_point_of_a_q_below_1_spring_is_named_and_the_window_is_traced
     starts = list(b.piece_starts())
     assert len(starts) >= 2
     first_end = starts[1] - 1
-    system = hbcont.api.build_system(cfg)
+    system = hbcont.problem.build_system(cfg)
     x = system.from_coefficients(b.coefficients[first_end])
     assert grazing_margin(system.res.basis, x) < 1e-4

@@ -15,7 +15,7 @@ import pytest
 
 import hbcont
 from hbcont.errors import InputError
-from hbcont.parameter_study import parse_study
+from hbcont.parametric import parse_study
 
 REPO = Path(__file__).resolve().parents[2]
 PAPER = REPO / "studies" / "paper" / "paper.toml"

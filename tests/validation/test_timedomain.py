@@ -28,7 +28,7 @@ from hbcont.hb.ship_residual import ShipHarmonicBalance
 from hbcont.models import IsolatorParameters, ShipModel, ShipParameters
 from hbcont.models.mdof import duffing, power_law_oscillator
 from hbcont.options import NewtonOptions
-from hbcont.postprocess.power import ship_power_flow
+from hbcont.postprocess.power import mdof_power_flow, ship_power_flow
 from hbcont.solvers.newton import newton
 from hbcont.timedomain import (MDOFODE, RampOptions, ShipODE, SteadyStateOptions, SteadyStateStatus,
                                fourier_coefficients, ramp, state_from_hb, steady_state)
@@ -181,7 +181,7 @@ def test_duffing_time_domain_equals_harmonic_balance():
     assert res.success, res.message
     err = np.max(np.abs(res.coefficients - x))
     assert err <= 1e-6, f"Duffing H=7 vs time domain: max coefficient difference {err:.2e}"
-    hb_power = r.power_flow(x, Omega)
+    hb_power = mdof_power_flow(r, x, Omega)
     for key in ("P_in", "P_a", "P_fluid"):
         assert abs(res.observables[key] - hb_power[key]) <= 1e-6 * abs(hb_power["P_in"]), key
     assert abs(res.observables["amplitude"] - np.hypot(x[1], x[2])) <= 1e-6

@@ -26,6 +26,8 @@ from collections import OrderedDict
 
 import numpy as np
 
+TINY = np.finfo(float).tiny
+
 
 class FoldCurveSystem:
     """Residual protocol for the fold curve: unknowns (x, Omega), parameter lam = mu or log(mu).
@@ -41,13 +43,20 @@ class FoldCurveSystem:
         Continue in lam = log(mu) (mu > 0).
     rel_step : float
         Relative step of the central differences in mu (default 1e-6).
+    fd_step : float
+        Relative step of the differences along the null vector that give g_x, g_Omega
+        (default 1e-6, :attr:`ContinuationOptions.fold_fd_step`).
+    cache : int
+        Systems kept for recent parameter values (default 16).
     """
 
-    def __init__(self, factory, border, *, log: bool = False, rel_step: float = 1e-6, cache: int = 16):
+    def __init__(self, factory, border, *, log: bool = False, rel_step: float = 1e-6, fd_step: float = 1e-6,
+                 cache: int = 16):
         self.factory = factory
         self.b = np.asarray(border, dtype=float) / np.linalg.norm(border)
         self.log = bool(log)
         self.rel_step = float(rel_step)
+        self.fd_step = float(fd_step)
         self._systems = OrderedDict()
         self._cache = cache
         self.n = self.b.size
@@ -104,8 +113,8 @@ class FoldCurveSystem:
         sys_ = self.system(mu)
         r, Jx, JW = sys_.linearize(x, W, True)
         v, w, g = self._g(Jx)
-        scale = max(np.linalg.norm(x), 1e-300)
-        eps = 1e-6 * scale / max(np.linalg.norm(v), 1e-300)
+        scale = max(np.linalg.norm(x), TINY)
+        eps = self.fd_step * scale / max(np.linalg.norm(v), TINY)
         _, Jp, JWp = sys_.linearize(x + eps * v, W, True)
         _, Jm, JWm = sys_.linearize(x - eps * v, W, True)
         gx = -(w @ Jp - w @ Jm) / (2 * eps)

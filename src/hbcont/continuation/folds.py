@@ -23,6 +23,8 @@ import numpy as np
 
 from ..solvers.bracket import falsi_point, illinois_update
 
+TINY = np.finfo(float).tiny
+
 
 @dataclass
 class FoldPoint:
@@ -49,7 +51,7 @@ def _bordered(Jx, b, c):
     return vg[:n], wg[:n], vg[n]
 
 
-def locate_fold(system, left, right, options, max_iter: int = 12) -> FoldPoint:
+def locate_fold(system, left, right, options) -> FoldPoint:
     """Locate the fold between two branch points ``(x, lam, tangent)``.
 
     The start is the point where the interpolated d lam / ds vanishes.  If
@@ -69,14 +71,14 @@ def locate_fold(system, left, right, options, max_iter: int = 12) -> FoldPoint:
     span = np.linalg.norm(x1 - x0) + abs(l1 - l0)
     dlam = np.inf
     v = b
-    for _ in range(max_iter):
+    for _ in range(options.fold_max_iter):
         r, Jx, Jl = system.linearize(x, lam, True)
         evals += 1
         try:
             v, w, g = _bordered(Jx, b, c)
         except np.linalg.LinAlgError:
             break
-        eps = 1e-6 * scale / max(np.linalg.norm(v), 1e-300)
+        eps = options.fold_fd_step * scale / max(np.linalg.norm(v), TINY)
         _, Jp, Jlp = system.linearize(x + eps * v, lam, True)
         _, Jm, Jlm = system.linearize(x - eps * v, lam, True)
         evals += 2
@@ -97,9 +99,9 @@ def locate_fold(system, left, right, options, max_iter: int = 12) -> FoldPoint:
         x = x + d[:n]
         lam = lam + d[n]
         dlam = abs(d[n])
-        if np.linalg.norm(d) > 10.0 * span:
+        if np.linalg.norm(d) > options.fold_wander * span:
             break  # wandered off the bracket
-        if dlam <= options.fold_tol * max(1.0, abs(lam)) and np.linalg.norm(d[:n]) <= 1e-10 * scale:
+        if dlam <= options.fold_tol * max(1.0, abs(lam)) and np.linalg.norm(d[:n]) <= options.fold_xtol * scale:
             nv = v / np.linalg.norm(v)
             if np.dot(nv, tx) < 0:
                 nv = -nv
@@ -130,7 +132,7 @@ def correct_on_chord(system, ya, d, s: float, *, tol: float, x_floor: float, max
     return y, False, max_iter
 
 
-def _locate_by_chord(system, left, right, options, evals, max_iter: int = 60):
+def _locate_by_chord(system, left, right, options, evals):
     """Fallback: regula falsi (Illinois) on d lam / ds along the chord between the two points.
 
     Each trial point is corrected onto the branch on the hyperplane orthogonal
@@ -145,7 +147,8 @@ def _locate_by_chord(system, left, right, options, evals, max_iter: int = 60):
 
     def corrected(s):
         nonlocal evals
-        y, _, k = correct_on_chord(system, ya, d, s, tol=1e-13, x_floor=options.x_floor, max_iter=30)
+        y, _, k = correct_on_chord(system, ya, d, s, tol=options.fold_chord_tol, x_floor=options.x_floor,
+                                   max_iter=options.fold_chord_corrector_iter)
         r, Jx, Jl = system.linearize(y[:n], y[n], True)
         evals += k + 1
         A = np.empty((n + 1, n + 1))
@@ -161,12 +164,13 @@ def _locate_by_chord(system, left, right, options, evals, max_iter: int = 60):
     side = 0
     y, t = ya, t0
     prev = None
-    for _ in range(max_iter):
+    for _ in range(options.fold_chord_max_iter):
         s = falsi_point(a, fa, b, fb)
         y, fs, t = corrected(s)
         # converge on the test function itself: near a turning point lam varies only
         # quadratically with the chord parameter, the other unknowns linearly
-        if abs(fs) <= 1e-13 or (prev is not None and abs(b - a) <= 1e-13):
+        tol = options.fold_chord_tol
+        if abs(fs) <= tol or (prev is not None and abs(b - a) <= tol):
             nv = t[:n] / np.linalg.norm(t[:n])
             return FoldPoint(y[:n], float(y[n]), nv, float(abs(y[n] - prev)) if prev is not None else 0.0,
                              "located", evals)

@@ -74,7 +74,7 @@ class PALCStepper:
         self.opts = options
         self.counters = {"steps": 0, "rejected": 0, "linearize": 0, "solves": 0}
         start = newton(lambda z: self._lin(z, lam0, False)[:2], x0,
-                       NewtonOptions(xtol=options.xtol, ftol=options.ftol, max_iter=40))
+                       NewtonOptions(xtol=options.xtol, ftol=options.ftol, max_iter=options.start_max_iter))
         if not start.converged:
             raise StepFailure(f"the start point at lam = {lam0:.10g} did not converge ({start.message})")
         self.x = start.x
@@ -170,7 +170,7 @@ class PALCStepper:
 
         The corrector is converged when the last scaled update is below xtol,
         or when the quadratic-convergence estimate of the next update,
-        |dy_k|^2 / |dy_{k-1}|, is below xtol / 10 (the Jacobian there is
+        |dy_k|^2 / |dy_{k-1}|, is below ``quadratic_factor * xtol`` (the Jacobian there is
         needed for the tangent anyway, so this saves one evaluation per step).
         """
         o = self.opts
@@ -199,7 +199,7 @@ class PALCStepper:
             A[:n, :n] = Jx
             A[:n, n] = Jl
             if last is not None and (last <= o.xtol or rmax <= o.ftol
-                                     or (prev is not None and last * last <= 0.1 * o.xtol * prev)):
+                                     or (prev is not None and last * last <= o.quadratic_factor * o.xtol * prev)):
                 try:
                     t_new = self._tangent(Jx, Jl, self.t)
                 except StepFailure as exc:
@@ -235,7 +235,7 @@ class PALCStepper:
 
 def _solve_at(system, x0, lam, opts: ContinuationOptions):
     return newton(lambda z: system.linearize(z, lam, False)[:2], x0,
-                  NewtonOptions(xtol=opts.xtol, ftol=opts.ftol, max_iter=30))
+                  NewtonOptions(xtol=opts.xtol, ftol=opts.ftol, max_iter=opts.end_max_iter))
 
 
 def continue_branch(system, x0, lam0: float, lam_end: float, *, options: ContinuationOptions = ContinuationOptions(),
@@ -308,7 +308,7 @@ def continue_branch(system, x0, lam0: float, lam_end: float, *, options: Continu
         lams.append(st.lam)
         xs.append(st.x)
         ts.append(st.t)
-        if closed and st.counters["steps"] > 5 and st.norm(np.append(xs[0] - st.x, lams[0] - st.lam)) < st.ds:
+        if closed and st.counters["steps"] > options.closed_min_steps and st.norm(np.append(xs[0] - st.x, lams[0] - st.lam)) < st.ds:
             lams.append(lams[0])
             xs.append(xs[0])
             ts.append(ts[0])

@@ -7,8 +7,8 @@ fold it lands on another branch (a *jump*) or fails.  Jumps are recorded (see
 :class:`hbcont.options.SweepOptions` for the test), so that they can be
 compared with the folds found by arclength continuation.
 
-The sweep is generic: ``system`` needs ``linearize(x, lam, need_lambda=False)``
-returning ``(R, dR/dx, _)`` and ``initial_guess(lam)``.
+The sweep is generic: ``system`` is a :class:`hbcont._typing.StartingResidual`
+(``residual``, ``linearize``, ``initial_guess``, ``candidate_starts``).
 """
 from __future__ import annotations
 
@@ -40,11 +40,14 @@ class SweepResult:
     failed_attempts: int = 0
 
 
-def sweep_grid(lam_start: float, lam_end: float, step: float) -> np.ndarray:
-    """Grid from ``lam_start`` towards ``lam_end`` (inclusive) with spacing ``step``."""
-    n = int(np.floor(abs(lam_end - lam_start) / step + 1e-9))
+def sweep_grid(lam_start: float, lam_end: float, step: float, rtol: float = SweepOptions().grid_rtol) -> np.ndarray:
+    """Grid from ``lam_start`` towards ``lam_end`` (inclusive) with spacing ``step``.
+
+    ``rtol`` (``SweepOptions.grid_rtol``): a last point within this fraction of the end is the end.
+    """
+    n = int(np.floor(abs(lam_end - lam_start) / step + rtol))
     grid = lam_start + np.sign(lam_end - lam_start) * step * np.arange(n + 1)
-    if abs(grid[-1] - lam_end) > 1e-9 * max(1.0, abs(lam_end)):
+    if abs(grid[-1] - lam_end) > rtol * max(1.0, abs(lam_end)):
         grid = np.append(grid, lam_end)
     return grid
 
@@ -60,7 +63,7 @@ def natural_sweep(system, lam_start: float, lam_end: float, *, options: SweepOpt
     ``should_stop()`` (optional) is polled after every point; when it returns
     True the sweep ends with ``Termination.USER_STOP`` and keeps what it has.
     """
-    grid = sweep_grid(lam_start, lam_end, options.step)
+    grid = sweep_grid(lam_start, lam_end, options.step, options.grid_rtol)
 
     def solve(x_start, lam):
         return newton(lambda z: system.linearize(z, lam, need_lambda=False)[:2], x_start, newton_options,
@@ -113,10 +116,9 @@ def _fresh_start(system, solve, lam, x_prev):
 
     Returns the Newton result and the number of starts tried.
 
-    ``system.candidate_starts(lam)`` (optional) lists starts; the default is
-    ``[system.initial_guess(lam)]``.
+    ``system.candidate_starts(lam)`` lists the starts (:class:`hbcont._typing.StartingResidual`).
     """
-    starts = system.candidate_starts(lam) if hasattr(system, "candidate_starts") else [system.initial_guess(lam)]
+    starts = system.candidate_starts(lam)
     best = None
     tried = 0
     for x0 in starts:
@@ -129,17 +131,17 @@ def _fresh_start(system, solve, lam, x_prev):
     return (best if best is not None else last_failure), tried
 
 
-def _is_jump(solve, x_new, lam_new, x_old, lam_old, options, depth: int = 6) -> bool:
+def _is_jump(solve, x_new, lam_new, x_old, lam_old, options) -> bool:
     """True when solution ``x_new`` is not on the branch of ``x_old``.
 
     Connected when Newton at ``lam_old`` started from ``x_new`` returns to
     ``x_old``.  When it does not (two limbs close to each other near a fold,
     or a steep single-valued flank where the reverse Newton diverges), the
-    step is halved and each half tested the same way, ``depth`` times, the
+    step is halved and each half tested the same way, ``options.jump_depth`` times, the
     midpoints reached from the left: only a step with a real change of branch
     stays disconnected.
     """
-    return not _connected(solve, x_old, lam_old, x_new, lam_new, options, depth)
+    return not _connected(solve, x_old, lam_old, x_new, lam_new, options, options.jump_depth)
 
 
 def _connected(solve, xa, la, xb, lb, options, depth) -> bool:

@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError
+from ..options import HBOptions
 
 
 @dataclass(frozen=True)
@@ -28,7 +29,7 @@ class HarmonicBasis:
     H : int
         Highest harmonic.
     N : int
-        Number of time samples per period (default ``max(64, 8 (2H+1))``).
+        Number of time samples per period (default :meth:`hbcont.options.HBOptions.samples`: ``max(64, 8 (2H+1))``).
     E : (N, 2H+1) array
         Synthesis: ``u(theta_j) = E @ x``.
     P : (2H+1, N) array
@@ -47,7 +48,7 @@ class HarmonicBasis:
         H = self.H
         if isinstance(H, bool) or not isinstance(H, (int, np.integer)) or H < 0:
             raise InputError("harmonics", H, "use an integer >= 0")
-        N = self.N or max(64, 8 * (2 * H + 1))
+        N = self.N or HBOptions().samples(H)
         if N < 2 * H + 1:
             raise InputError("time_samples", N, f"use N >= 2H+1 = {2 * H + 1}")
         object.__setattr__(self, "N", int(N))

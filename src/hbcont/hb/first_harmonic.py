@@ -52,6 +52,7 @@ class PaperFirstHarmonic:
         self.lam_p = power_law_lambda(model.p)
         self._gW = model.gamma * model.Wc  # alpha_n / lambda_q
         self.nfev = 0
+        self._hb = None
 
     # ------------------------------------------------------------ pieces
     def _A_inv(self, Omega):
@@ -214,6 +215,35 @@ class PaperFirstHarmonic:
         beta = 2.0 * m.eta * Omega ** m.p * self._gW * self.lam_p
         B = alpha[:, None, None] * D ** (m.q - 1) * I1 + beta[:, None, None] * D ** (m.p - 1) * I2
         return np.einsum("nij,nj->ni", Ainv, Fn - B @ X)
+
+    def linear_response(self, X, Omega):
+        """Complex harmonics of the hull's modal coordinates, (2, n_modes) (k = 0, 1)."""
+        _, force = self.to_harmonics(X, Omega)
+        return self.model.modal_response(Omega, force)
+
+    # ------------------------------------------------------------ stability
+    def variational_system(self, X, Omega, m_max: int | None = None, mode_cutoff: float | None = None):
+        """The linearised equations of motion about the orbit X: those of the general residual at H = 1.
+
+        The closed form describes the same one-harmonic orbit as
+        :class:`~hbcont.hb.ship_residual.ShipHarmonicBalance` at H = 1, whose variational
+        system (and so Hill's method) applies unchanged.
+        """
+        return self._general().variational_system(self.coefficients(X), Omega, m_max, mode_cutoff)
+
+    def variational_systems(self, Xs, Omegas, m_max: int | None = None, mode_cutoff: float | None = None) -> list:
+        """:meth:`variational_system` of many orbits."""
+        return [self.variational_system(X, w, m_max, mode_cutoff) for X, w in zip(Xs, Omegas)]
+
+    def _general(self):
+        if self._hb is None:
+            from .ship_residual import ShipHarmonicBalance
+            self._hb = ShipHarmonicBalance(self.model, self.harmonics)
+        return self._hb
+
+    def grazing(self, X, Omega) -> list:
+        """The closed form integrates the laws exactly (eq. 18): no grazing points (empty)."""
+        return []
 
     def absorbed_power(self, X, Omega):
         """<P_a> = eta lambda_p (Delta1 Omega)^(p+1), eq. (57)."""

@@ -23,8 +23,11 @@ import numpy as np
 
 from ..models.nonlinear import PowerLaw
 from ..models.ship import ShipModel
+from ..options import HBOptions
 from .aft import make_quadrature
 from .basis import HarmonicBasis
+from .signals import grazing_margin
+from .variational import PeriodicLinearSystem
 
 
 class ShipHarmonicBalance:
@@ -35,24 +38,21 @@ class ShipHarmonicBalance:
     model : ShipModel
     harmonics : int
         H >= 1.
-    time_samples : int, optional
-        N of the sample grid (default ``max(64, 8 (2H+1))``); it brackets the
-        zero crossings and carries the uniform AFT.
-    quadrature : {"auto", "uniform", "zero-crossing"}
-        How power laws are integrated (:func:`hbcont.hb.aft.make_quadrature`).
-    nodes : int, optional
-        Gauss–Jacobi nodes per interval between zero crossings (default max(32, 4H)).
+    options : HBOptions
+        The sample grid (``time_samples``: it brackets the zero crossings and
+        carries the uniform AFT), the quadrature and its nodes, the grazing
+        diagnostic.
     """
 
-    def __init__(self, model: ShipModel, harmonics: int, *, time_samples: int | None = None,
-                 quadrature: str = "auto", nodes: int | None = None):
+    def __init__(self, model: ShipModel, harmonics: int, *, options: HBOptions = HBOptions()):
         self.model = model
         self.harmonics = int(harmonics)
-        self.basis = HarmonicBasis(self.harmonics, time_samples or 0)
+        self.options = options
+        self.basis = HarmonicBasis(self.harmonics, options.samples(self.harmonics))
         b = self.basis
         self.n_unknowns = b.size
-        self.spring = make_quadrature(b, PowerLaw(1.0, model.q), quadrature, nodes)
-        self.damper = make_quadrature(b, PowerLaw(2.0 * model.eta, model.p), quadrature, nodes)
+        self.spring = make_quadrature(b, PowerLaw(1.0, model.q), options)
+        self.damper = make_quadrature(b, PowerLaw(2.0 * model.eta, model.p), options)
         self._kk = b.k.astype(float)           # harmonic number per coefficient
         self._kh = np.arange(b.H + 1, dtype=float)
         self._gW2 = model.gamma * model.Wc ** 2
@@ -175,8 +175,6 @@ class ShipHarmonicBalance:
         linearises to ``k(t) dDelta + c(t) dDelta'`` with ``k = f_q'(Delta)``,
         ``c = f_p'(Delta')`` (eq. 11).
         """
-        from ..stability.periodic import PeriodicLinearSystem
-
         m = self.model
         x = np.asarray(x, dtype=float)
         m_max = 2 * self.harmonics if m_max is None else m_max
@@ -207,30 +205,35 @@ class ShipHarmonicBalance:
         return PeriodicLinearSystem(A0, np.array([Bcol, Bcol]), np.array([R_disp, R_vel]), np.array([hk, hc]),
                                     float(Omega), self._exact_coefficients(x, Omega))
 
+    def variational_systems(self, xs, Omegas, m_max: int | None = None, mode_cutoff: float | None = None) -> list:
+        """:meth:`variational_system` of many orbits (one after the other: the kept modes depend on Omega)."""
+        return [self.variational_system(x, w, m_max, mode_cutoff) for x, w in zip(xs, Omegas)]
+
     def _exact_coefficients(self, x, Omega):
         """theta -> (k(theta), c(theta)) = (f_q'(Delta), f_p'(Delta')) along the orbit, for bounded slopes."""
-        from .aft import finite_slope, pointwise_derivative
-
-        if not (finite_slope(self.spring) and finite_slope(self.damper)):
+        if not (self.spring.finite_slope and self.damper.finite_slope):
             return None
         b, spring, damper = self.basis, self.spring, self.damper
         xd = np.column_stack([np.asarray(x, dtype=float), Omega * (b.D @ np.asarray(x, dtype=float))])
 
         def exact(theta):
             uv = b.synthesis(theta) @ xd
-            return np.stack([pointwise_derivative(spring, uv[..., 0]), pointwise_derivative(damper, uv[..., 1])],
+            return np.stack([spring.pointwise_derivative(uv[..., 0]), damper.pointwise_derivative(uv[..., 1])],
                             axis=-1)
         return exact
 
-    def grazing(self, x, Omega, threshold: float = 1e-4) -> list:
-        """Descriptions of the non-smooth isolator laws (exponent < 1) whose signal grazes zero at x."""
-        from .aft import grazing_margin
+    def grazing(self, x, Omega) -> list:
+        """Descriptions of the non-smooth isolator laws (exponent < 1) whose signal grazes zero at x.
 
+        A signal grazes when its smallest |local extremum| is below
+        ``options.grazing_threshold`` of its maximum (:func:`~hbcont.hb.signals.grazing_margin`).
+        """
         out = []
+        threshold = self.options.grazing_threshold
         for name, e, signal in (("spring (q = %g)", self.model.q, x), ("damper (p = %g)", self.model.p,
                                                                         Omega * (self.basis.D @ x))):
             if e < 1.0:
-                m = grazing_margin(self.basis, signal)
+                m = grazing_margin(self.basis, signal, self.options.grazing_samples)
                 if m < threshold:
                     what = "relative displacement" if "spring" in name else "relative velocity"
                     out.append(f"the isolator {name % e}: its {what} grazes zero (an extremum at "
@@ -243,18 +246,10 @@ class ShipHarmonicBalance:
         F, _, _ = self.force(np.asarray(x, dtype=float), Omega, jacobian=False)
         return HarmonicBasis.to_complex(np.asarray(x)), HarmonicBasis.to_complex(F)
 
-    def observables_batch(self, lams, X) -> dict:
-        """Power flow, amplitude and peak for many points (the force per point, the rest vectorised)."""
-        from ..postprocess.power import peak_values, ship_power_flow_batch
-
-        lams = np.asarray(lams, dtype=float)
-        X = np.asarray(X, dtype=float).reshape(lams.size, self.n_unknowns)
-        F = np.array([self.force(x, w, jacobian=False)[0] for x, w in zip(X, lams)])
-        delta = HarmonicBasis.to_complex(X.T).T
-        force = HarmonicBasis.to_complex(F.T).T
-        out = ship_power_flow_batch(self.model, lams, delta, force)
-        out["peak"] = peak_values(delta)
-        return out
+    def linear_response(self, x, Omega):
+        """Complex harmonics of the hull's modal coordinates, (H+1, n_modes) (the model's receptances)."""
+        _, force = self.to_harmonics(x, Omega)
+        return self.model.modal_response(Omega, force)
 
     def coefficients(self, x):
         return np.asarray(x, dtype=float)

@@ -18,8 +18,9 @@ import h5py
 import numpy as np
 
 from .. import __version__
-from ..branch import POINT_ARRAYS, Branch, Table
+from ..branch import POINT_ARRAYS, Branch, Table, validate_name
 from ..errors import FileFormatError, InputError
+from ..parametric.result import CaseResult, StudyResult
 
 SCHEMA_VERSION = 1
 _TABLES = ("folds", "bifurcations", "jumps", "cusps")
@@ -39,9 +40,6 @@ def _as_dict(branches) -> dict:
     return out
 
 
-from ..branch import validate_name as _validate_name  # noqa: E402  (kept under its old name)
-
-
 def save(branches, path, *, config_text: str | None = None, append: bool = False) -> Path:
     """Write branches to ``path`` atomically.
 
@@ -58,7 +56,7 @@ def save(branches, path, *, config_text: str | None = None, append: bool = False
     """
     items = _as_dict(branches)
     for name in items:
-        _validate_name(name)
+        validate_name(name)
     path = Path(path)
     if path.is_dir():
         raise InputError("path", str(path), "is a directory; give a file name such as out.h5")
@@ -126,6 +124,8 @@ def write_branch(g: h5py.Group, b: Branch):
     """Write one branch into an (empty) group."""
     g.attrs["name"] = b.name
     g.attrs["kind"] = b.kind
+    if b.termination is not None:
+        g.attrs["termination"] = b.termination.value
     extra = {}
     for k, v in b.attrs.items():
         if k == "config":
@@ -281,7 +281,7 @@ STUDY_STATUSES = ("done", "failed")
 
 
 def save_study(result, path) -> Path:
-    """Write a :class:`hbcont.parameter_study.StudyResult` atomically: one group per case under ``/cases/<name>/``.
+    """Write a :class:`hbcont.parametric.result.StudyResult` atomically: one group per case under ``/cases/<name>/``.
 
     Each case group has the attributes ``config`` (its TOML text), ``status`` ("done" or
     "failed"), ``error`` (the message), ``overrides`` (JSON: the study values of the case) and
@@ -294,7 +294,7 @@ def save_study(result, path) -> Path:
         f.create_group("branches", track_order=True)
         cases = f.create_group("cases", track_order=True)
         for name, case in result.cases.items():
-            _validate_name(name)
+            validate_name(name)
             g = cases.create_group(name, track_order=True)
             g.attrs["config"] = case.config_text
             g.attrs["status"] = case.status
@@ -303,7 +303,7 @@ def save_study(result, path) -> Path:
             g.attrs["seconds"] = float(case.seconds)
             bg = g.create_group("branches", track_order=True)
             for b in case.branches:
-                _validate_name(b.name)
+                validate_name(b.name)
                 write_branch(bg.create_group(b.name), b)
 
     return _write_atomically(Path(path), fill)
@@ -316,9 +316,7 @@ def is_study_file(path) -> bool:
 
 
 def load_study(path):
-    """Read a study file back into a :class:`hbcont.parameter_study.StudyResult` (cases in file order)."""
-    from ..parameter_study import CaseResult, StudyResult
-
+    """Read a study file back into a :class:`hbcont.parametric.result.StudyResult` (cases in file order)."""
     path = _check_file(path)
     with h5py.File(path, "r") as f:
         if "cases" not in f or not isinstance(f["cases"], h5py.Group):

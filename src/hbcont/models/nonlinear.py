@@ -6,6 +6,11 @@ coefficients.  A law is *smooth* when its force is a polynomial (then a
 uniform-grid AFT with enough samples is exact); otherwise the force has a
 kink or an infinite slope at zero and is integrated piecewise between the
 zero crossings (``docs/theory.md``, "Integrating power laws").
+
+Every law declares what the quadratures and the stability methods need to know
+(:class:`hbcont._typing.ForceLaw`): ``coefficient``, ``smooth``, ``degree`` (the
+polynomial degree, 0 when not a polynomial), ``exponent`` (of a power law) and
+``bounded_slope`` (f' finite everywhere).
 """
 from __future__ import annotations
 
@@ -14,6 +19,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
+
+#: largest power-law exponent accepted (config keys p, q and MDOF power laws)
+MAX_EXPONENT = 10.0
 
 
 @dataclass(frozen=True)
@@ -27,8 +35,8 @@ class PowerLaw:
     exponent: float
 
     def __post_init__(self):
-        if not (np.isfinite(self.exponent) and 0 < self.exponent <= 10):
-            raise InputError("exponent", self.exponent, "use 0 < exponent <= 10")
+        if not (np.isfinite(self.exponent) and 0 < self.exponent <= MAX_EXPONENT):
+            raise InputError("exponent", self.exponent, f"use 0 < exponent <= {MAX_EXPONENT:g}")
         if not np.isfinite(self.coefficient):
             raise InputError("coefficient", self.coefficient, "use a finite number")
 
@@ -40,7 +48,13 @@ class PowerLaw:
 
     @property
     def degree(self) -> int:
+        """Polynomial degree (odd integer exponents), else 0."""
         return int(self.exponent) if self.smooth else 0
+
+    @property
+    def bounded_slope(self) -> bool:
+        """f'(u) = c e |u|^(e-1) is finite at u = 0 exactly when e >= 1."""
+        return self.exponent >= 1.0
 
     def force(self, u):
         e = self.exponent
@@ -63,6 +77,8 @@ class Cubic:
 
     smooth = True
     degree = 3
+    exponent = 3.0
+    bounded_slope = True
 
     def force(self, u):
         return self.coefficient * u * u * u

@@ -32,21 +32,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import InputError, as_int, as_real
+from ..checks import check, integer, nonnegative, positive, real
+from ..errors import InputError
 from .beam import FreeFreeBeamModes
-
-
-def _require(name, value, ok, allowed):
-    if not ok:
-        raise InputError(name, value, allowed)
-
-
-def _positive(name, value):
-    _require(name, value, as_real(name, value, "use a finite number > 0") > 0, "use a finite number > 0")
-
-
-def _nonnegative(name, value):
-    _require(name, value, as_real(name, value, "use a finite number >= 0") >= 0, "use a finite number >= 0")
 
 
 @dataclass(frozen=True)
@@ -66,11 +54,11 @@ class ShipParameters:
 
     def __post_init__(self):
         for name in ("length", "breadth", "draught", "mass", "EI", "water_density", "gravity"):
-            _positive(f"ship.{name}", getattr(self, name))
-        _nonnegative("ship.added_mass", self.added_mass)
-        _nonnegative("ship.fluid_damping", self.fluid_damping)
-        m = as_int("ship.elastic_modes", self.elastic_modes, "use an integer from 0 (rigid ship) to 2000")
-        _require("ship.elastic_modes", m, 0 <= m <= 2000, "use an integer from 0 (rigid ship) to 2000")
+            positive(f"ship.{name}", getattr(self, name))
+        nonnegative("ship.added_mass", self.added_mass)
+        nonnegative("ship.fluid_damping", self.fluid_damping)
+        m = integer("ship.elastic_modes", self.elastic_modes, "use an integer from 0 (rigid ship) to 2000")
+        check("ship.elastic_modes", m, 0 <= m <= 2000, "use an integer from 0 (rigid ship) to 2000")
 
 
 @dataclass(frozen=True)
@@ -81,9 +69,9 @@ class EquipmentParameters:
     position: float = 0.25
 
     def __post_init__(self):
-        _positive("equipment.mass", self.mass)
-        x = as_real("equipment.position", self.position, "use a fraction of the ship length in [0, 1]")
-        _require("equipment.position", x, 0.0 <= x <= 1.0, "use a fraction of the ship length in [0, 1]")
+        positive("equipment.mass", self.mass)
+        x = real("equipment.position", self.position, "use a fraction of the ship length in [0, 1]")
+        check("equipment.position", x, 0.0 <= x <= 1.0, "use a fraction of the ship length in [0, 1]")
 
 
 @dataclass(frozen=True)
@@ -99,11 +87,11 @@ class IsolatorParameters:
     q: float = 1.0
 
     def __post_init__(self):
-        _positive("isolator.stiffness", self.stiffness)
-        _nonnegative("isolator.damping", self.damping)
+        positive("isolator.stiffness", self.stiffness)
+        nonnegative("isolator.damping", self.damping)
         for name in ("p", "q"):
-            v = as_real(f"isolator.{name}", getattr(self, name), "use an exponent with 0 < value <= 10")
-            _require(f"isolator.{name}", v, 0.0 < v <= 10.0, "use an exponent with 0 < value <= 10")
+            v = real(f"isolator.{name}", getattr(self, name), "use an exponent with 0 < value <= 10")
+            check(f"isolator.{name}", v, 0.0 < v <= 10.0, "use an exponent with 0 < value <= 10")
 
 
 @dataclass(frozen=True)
@@ -114,8 +102,8 @@ class WaveParameters:
     wavelength: float = 143.0
 
     def __post_init__(self):
-        _positive("wave.amplitude", self.amplitude)
-        _positive("wave.wavelength", self.wavelength)
+        positive("wave.amplitude", self.amplitude)
+        positive("wave.wavelength", self.wavelength)
 
 
 @dataclass(frozen=True)

@@ -22,14 +22,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..hb.signals import peak_values, time_average, time_average_batch
 from ..models.ship import ShipModel
-
-
-def time_average(U: np.ndarray, V: np.ndarray) -> float:
-    """``<u v>`` for complex harmonics U_k, V_k, k = 0..H."""
-    U = np.asarray(U)
-    V = np.asarray(V)
-    return float(np.real(U[0] * np.conj(V[0])) + 0.5 * np.real(np.sum(U[1:] * np.conj(V[1:]))))
 
 
 def ship_power_flow(model: ShipModel, Omega: float, delta: np.ndarray, force: np.ndarray) -> dict:
@@ -81,35 +75,6 @@ def input_power_density(model: ShipModel, Omega: float, modal: np.ndarray, x_ove
     return 0.5 * np.real(f * np.conj(1j * Omega * w1))
 
 
-def peak_value(delta: np.ndarray, samples_per_harmonic: int = 64) -> float:
-    """max_T |Delta(T)| from its harmonics (grid search refined by Newton)."""
-    delta = np.asarray(delta, dtype=complex)
-    H = delta.size - 1
-    if H == 1 and delta[0] == 0:
-        return float(abs(delta[1]))
-    n = samples_per_harmonic * (H + 1)
-    t = np.linspace(0.0, 2 * np.pi, n, endpoint=False)
-    k = np.arange(H + 1)
-    E = np.exp(1j * np.outer(t, k))
-    u = (E @ delta).real
-    j = int(np.argmax(np.abs(u)))
-    s = t[j]
-    for _ in range(4):  # Newton on du/dt = 0
-        e = np.exp(1j * k * s)
-        d1 = np.real(np.sum(1j * k * delta * e))
-        d2 = np.real(np.sum(-(k ** 2) * delta * e))
-        if d2 == 0:
-            break
-        s -= d1 / d2
-    val = abs(float(np.real(np.sum(delta * np.exp(1j * k * s)))))
-    return max(val, float(abs(u[j])))
-
-
-def time_average_batch(U: np.ndarray, V: np.ndarray) -> np.ndarray:
-    """:func:`time_average` for stacks of harmonics, shape (..., H+1) -> (...)."""
-    return np.real(U[..., 0] * np.conj(V[..., 0])) + 0.5 * np.real(np.sum(U[..., 1:] * np.conj(V[..., 1:]), axis=-1))
-
-
 def ship_power_flow_batch(model: ShipModel, Omega: np.ndarray, delta: np.ndarray, force: np.ndarray) -> dict:
     """:func:`ship_power_flow` for many solutions at once (arrays over points).
 
@@ -136,22 +101,80 @@ def ship_power_flow_batch(model: ShipModel, Omega: np.ndarray, delta: np.ndarray
             "P_fluid": P_fluid, "balance": (P_in - P_a - P_fluid) / scale}
 
 
-def peak_values(delta: np.ndarray, samples_per_harmonic: int = 64) -> np.ndarray:
-    """max_T |u(T)| for many signals given by complex harmonics (npts, H+1)."""
-    delta = np.asarray(delta, dtype=complex)
-    npts, h1 = delta.shape
-    if h1 == 2 and np.all(delta[:, 0] == 0):
-        return np.abs(delta[:, 1])
-    k = np.arange(h1)
-    t = np.linspace(0.0, 2 * np.pi, samples_per_harmonic * h1, endpoint=False)
-    u = np.real(np.exp(1j * np.outer(t, k)) @ delta.T)                   # (nt, npts)
-    j = np.argmax(np.abs(u), axis=0)
-    s = t[j]
-    best = np.abs(u[j, np.arange(npts)])
-    for _ in range(4):  # Newton on du/dt = 0, all points at once
-        e = np.exp(1j * np.outer(s, k))                                  # (npts, H+1)
-        d1 = np.real(np.sum(1j * k * delta * e, axis=1))
-        d2 = np.real(np.sum(-(k ** 2) * delta * e, axis=1))
-        s = s - np.where(d2 != 0, d1 / np.where(d2 != 0, d2, 1.0), 0.0)
-    val = np.abs(np.real(np.sum(delta * np.exp(1j * np.outer(s, k)), axis=1)))
-    return np.maximum(val, best)
+def ship_observables(residual, lams, X) -> dict:
+    """Power flow, amplitude and peak of the ship for many points (the force per point, the rest vectorised).
+
+    Parameters
+    ----------
+    residual : ShipHarmonicBalance or PaperFirstHarmonic (anything with ``to_harmonics`` and ``model``)
+    lams : (n,) array
+        Nondimensional encounter frequencies Omega.
+    X : (n, 2H+1) array
+        Solutions (coefficients of Delta).
+
+    Returns
+    -------
+    dict of (n,) arrays: the keys of :func:`ship_power_flow_batch` and ``peak`` (max |Delta|).
+    """
+    lams = np.asarray(lams, dtype=float)
+    X = np.asarray(X, dtype=float).reshape(lams.size, residual.n_unknowns)
+    pairs = [residual.to_harmonics(x, w) for x, w in zip(X, lams)]
+    delta = np.array([d for d, _ in pairs]).reshape(lams.size, -1)
+    force = np.array([f for _, f in pairs]).reshape(lams.size, -1)
+    out = ship_power_flow_batch(residual.model, lams, delta, force)
+    out["peak"] = peak_values(delta)
+    return out
+
+
+def mdof_observables(residual, lams, X) -> dict:
+    """Amplitude and peak of the first element coordinate and the power flow, for many points.
+
+    Parameters
+    ----------
+    residual : MDOFHarmonicBalance
+    lams : (n,) array
+        Forcing frequencies Omega.
+    X : (n, m (2H+1)) array
+        Solutions (the residual's unknowns).
+
+    Returns
+    -------
+    dict of (n,) arrays: ``amplitude`` (|U_1|), ``peak`` (max |u|), ``P_in`` = <f . y'>,
+    ``P_a`` (absorbed by the nonlinear elements), ``P_fluid`` (by C) and the relative
+    ``balance`` (P_in - P_a - P_fluid) / |P_in|, in the model's units.
+    """
+    lams = np.asarray(lams, dtype=float)
+    X = np.asarray(X, dtype=float).reshape(lams.size, residual.n_unknowns)
+    nb, m, md = residual.nb, residual.m, residual.model
+    F = np.array([residual.force(x, w, jacobian=False)[0] for x, w in zip(X, lams)]).reshape(lams.size, m, nb)
+    Xc = X.reshape(lams.size, m, nb)
+    U = np.concatenate([Xc[..., :1].astype(complex), Xc[..., 1::2] - 1j * Xc[..., 2::2]], axis=-1)
+    Fc = np.concatenate([F[..., :1].astype(complex), F[..., 1::2] - 1j * F[..., 2::2]], axis=-1)
+    k = np.arange(residual.harmonics + 1)
+    w = lams[:, None] * k                                                  # (npts, H+1)
+    Hk = residual.receptance(w.ravel()).reshape(lams.size, k.size, md.ndof, md.ndof)
+    load = -np.einsum("jn,pjk->pkn", residual.Cd, Fc)                          # (npts, H+1, n)
+    if residual.harmonics >= 1:
+        load[:, 1, :] += md.force
+    y = np.einsum("pkij,pkj->pki", Hk, load)
+    v = 1j * w[:, :, None] * y
+    P_in = 0.5 * np.real(np.sum(md.force * np.conj(v[:, 1, :]), axis=1)) if residual.harmonics else np.zeros(lams.size)
+    P_a = np.sum(time_average_batch(Fc, 1j * w[:, None, :] * U), axis=1)
+    P_lin = 0.5 * np.real(np.einsum("pki,ij,pkj->p", np.conj(v), md.C, v))
+    scale = np.maximum(np.abs(P_in), np.finfo(float).tiny)
+    return {"amplitude": np.abs(U[:, 0, 1]) if residual.harmonics else np.abs(U[:, 0, 0]),
+            "peak": peak_values(U[:, 0, :]), "P_in": P_in, "P_a": P_a, "P_fluid": P_lin,
+            "balance": (P_in - P_a - P_lin) / scale}
+
+def mdof_power_flow(residual, x, Omega) -> dict:
+    """<P_in> = <f . y'>, absorbed by the nonlinear elements <P_a>, by C <P_fluid>, balance, at one point."""
+    md = residual.model
+    y = residual.linear_response(x, Omega)
+    k = np.arange(y.shape[0])
+    v = 1j * (k * Omega)[:, None] * y
+    P_in = 0.5 * float(np.real(np.sum(md.force * np.conj(v[1])))) if y.shape[0] > 1 else 0.0
+    U, Fc = residual.to_harmonics(x, Omega)
+    P_a = sum(time_average(Fc[j], 1j * k * Omega * U[j]) for j in range(residual.m))
+    P_lin = 0.5 * float(np.real(np.einsum("ki,ij,kj->", np.conj(v), md.C, v)))
+    scale = max(abs(P_in), np.finfo(float).tiny)
+    return {"P_in": P_in, "P_a": P_a, "P_fluid": P_lin, "balance": (P_in - P_a - P_lin) / scale}

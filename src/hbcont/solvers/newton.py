@@ -63,7 +63,7 @@ def newton(fun: Callable, x0, options: NewtonOptions = NewtonOptions(), residual
         x_new = x + dx
         for _ in range(options.backtrack):
             r_try = res(x_new)
-            if np.isfinite(_norm(r_try)) and _norm(r_try) <= rn * (1.0 - 1e-4 * t) + options.ftol:
+            if np.isfinite(_norm(r_try)) and _norm(r_try) <= rn * (1.0 - options.armijo * t) + options.ftol:
                 break
             t *= 0.5
             x_new = x + t * dx

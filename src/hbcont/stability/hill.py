@@ -31,7 +31,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from .periodic import PeriodicLinearSystem
+from ..hb.variational import PeriodicLinearSystem
 
 SAME_TOL = 1e-3      # relative tolerance for "exponents differ by i k Omega"
 OVERLAP_MIN = 0.9    # eigenvector overlap above which a shifted pair is a copy

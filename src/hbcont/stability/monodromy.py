@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .periodic import PeriodicLinearSystem
+from ..hb.variational import PeriodicLinearSystem
 
 _C = np.array([0.5 - np.sqrt(3.0) / 6.0, 0.5 + np.sqrt(3.0) / 6.0])
 _A = np.array([[0.25, 0.25 - np.sqrt(3.0) / 6.0], [0.25 + np.sqrt(3.0) / 6.0, 0.25]])

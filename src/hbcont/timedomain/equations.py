@@ -513,7 +513,7 @@ class MDOFODE:
 
     def state_from_hb(self, residual, x, Omega: float) -> np.ndarray:
         """The t = 0 state of the solution x of an :class:`MDOFHarmonicBalance` residual."""
-        return self.state_from_harmonics(residual.dof_response(x, Omega), Omega)
+        return self.state_from_harmonics(residual.linear_response(x, Omega), Omega)
 
 
 def as_ode(system):

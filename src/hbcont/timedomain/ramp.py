@@ -45,115 +45,20 @@ one-window envelope alternates from window to window.
 """
 from __future__ import annotations
 
-import enum
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..branch import Branch, Table
-from ..errors import InputError, Termination
-from ..options import _Options
+from ..checks import check
+from ..errors import InputError, RampStatus
+from ..options import RampOptions
 from .equations import as_ode, fourier_coefficients
-from .steady_state import (SteadyStateOptions, SteadyStateResult, _check, _count, _positive, check_integrator,
-                           integrate, ivp_settings, steady_state)
+from .integrate import integrate, ivp_settings
+from .steady_state import SteadyStateResult, steady_state
 
 
-@dataclass(frozen=True)
-class RampOptions(_Options):
-    """Settings of :func:`ramp`.
 
-    Attributes
-    ----------
-    rate : float
-        |dOmega/dT| (default 1e-4 per unit nondimensional time).
-    method : str
-        solve_ivp method (default ``"DOP853"``).
-    rtol, atol : float
-        Integrator tolerances (defaults 1e-9, 1e-12).
-    max_step : float
-        Largest step (default inf).
-    samples_per_window : int
-        Equidistant phase samples per forcing cycle (default 64).
-    split_at_kinks : bool
-        Restart at zero crossings of non-smooth arguments (default False: the
-        envelope does not need the last digits, and a long ramp would restart
-        twice per cycle).
-    settle_tol : float
-        ``tol`` of the steady state at Omega_a when no initial state is given
-        (default 1e-7).
-    settle_max_periods : int
-        Period budget of that steady state (default 3000).
-    jump_slope : float
-        Smallest |d ln A / d Omega| counted as a jump (default 20).
-    jump_contrast : float
-        ... and at least this many times the median slope of the record (default 10).
-    jump_min_change : float
-        Smallest net |ln(A_after / A_before)| of a jump (default 0.3, a 35 % change).
-    jump_merge : int
-        Steep stretches closer than this many windows are one event (default 10);
-        see :func:`detect_jumps`.
-    jump_baseline : int
-        Window pairs in the running median slope that a jump must exceed
-        ``jump_contrast`` times (default 20).
-    """
-
-    rate: float = 1e-4
-    method: str = "DOP853"
-    rtol: float = 1e-9
-    atol: float = 1e-12
-    max_step: float = float("inf")
-    samples_per_window: int = 64
-    split_at_kinks: bool = False
-    settle_tol: float = 1e-7
-    settle_max_periods: int = 3000
-    jump_slope: float = 20.0
-    jump_contrast: float = 10.0
-    jump_min_change: float = 0.3
-    jump_merge: int = 10
-    jump_baseline: int = 20
-
-    def __post_init__(self):
-        check_integrator("ramp", self.method, self.rtol, self.atol, self.max_step)
-        for name in ("rate", "settle_tol", "jump_slope", "jump_contrast", "jump_min_change"):
-            _positive(f"ramp.{name}", getattr(self, name))
-        _count("ramp.samples_per_window", self.samples_per_window, 3)
-        _count("ramp.settle_max_periods", self.settle_max_periods, 1)
-        _count("ramp.jump_merge", self.jump_merge, 0)
-        _count("ramp.jump_baseline", self.jump_baseline, 1)
-        _check("ramp.split_at_kinks", self.split_at_kinks, isinstance(self.split_at_kinks, bool),
-               "use true or false")
-
-    def settle_options(self) -> SteadyStateOptions:
-        """The steady-state options of the start at Omega_a."""
-        return SteadyStateOptions(method=self.method, rtol=self.rtol, atol=self.atol, max_step=self.max_step,
-                                  tol=self.settle_tol, max_periods=self.settle_max_periods,
-                                  split_at_kinks=self.split_at_kinks)
-
-
-class RampStatus(enum.Enum):
-    """Outcome of :func:`ramp`."""
-
-    COMPLETED = "completed"
-    SETTLE_FAILED = "settle-failed"
-    INTEGRATION_FAILED = "integration-failed"
-
-    @property
-    def success(self) -> bool:
-        return self is RampStatus.COMPLETED
-
-    @property
-    def advice(self) -> str:
-        return _ADVICE[self]
-
-
-_ADVICE = {
-    RampStatus.COMPLETED: "the ramp reached its end frequency",
-    RampStatus.SETTLE_FAILED: (
-        "the start at Omega_a did not reach a steady state; raise settle_max_periods or settle_tol, "
-        "or pass initial_state (e.g. state_from_hb of a harmonic-balance solution)"
-    ),
-    RampStatus.INTEGRATION_FAILED: "tighten rtol/atol, set max_step, or use method='Radau'",
-}
 
 
 @dataclass
@@ -219,9 +124,9 @@ class RampResult:
         ``amplitude`` and ``peak``; the jumps table uses the sweep columns
         (``omega_before``, ``omega_after``, ``amplitude_before``,
         ``amplitude_after``, ``index``, ``cause`` = "ramp-drop"/"ramp-rise")
-        plus ``omega`` and ``resolution``.  ``attrs["termination"]`` is
-        ``"reached-end"`` for a completed ramp (so ``Branch.success`` holds),
-        else the :class:`RampStatus` value; pass the model's scales
+        plus ``omega`` and ``resolution``.  The termination is ``reached-end``
+        for a completed ramp (so ``Branch.success`` holds), else the one of the
+        :class:`RampStatus` (:attr:`RampStatus.termination`); pass the model's scales
         (``p``, ``q``, ``Omega0``, ``power_scale``, ``config``) in ``attrs``.
         """
         kind = f"ramp-{self.direction}"
@@ -230,13 +135,13 @@ class RampResult:
                       amplitude_before=j.amplitude_before, amplitude_after=j.amplitude_after,
                       index=j.index, cause=np.array([f"ramp-{k}" for k in j.kind], dtype=object),
                       omega=j.omega, resolution=j.resolution)
-        termination = Termination.REACHED_END.value if self.success else self.status.value
-        all_attrs = {"harmonics": 1, "termination": termination, "message": self.message,
+        all_attrs = {"harmonics": 1, "message": self.message,
                      "ramp_rate": self.rate, "omega_start": self.omega_start, "omega_end": self.omega_end}
         all_attrs.update({f"ramp_{k}": v for k, v in self.options.to_dict().items() if k != "rate"})
         all_attrs.update(attrs or {})
         return Branch(name=name or kind, kind=kind, omega=self.omega, coefficients=self.coefficients,
-                      arrays={"amplitude": self.amplitude, "peak": self.peak}, jumps=jumps, attrs=all_attrs)
+                      arrays={"amplitude": self.amplitude, "peak": self.peak}, jumps=jumps, attrs=all_attrs,
+                      termination=self.status.termination)
 
 
 # ---------------------------------------------------------------- schedule
@@ -426,7 +331,7 @@ def ramp(system, omega_start: float, omega_end: float, *, initial_state=None,
         s0 = start.state
     else:
         s0 = np.array(initial_state, dtype=float).ravel()
-        _check("initial_state", s0.shape, s0.shape == (ode.size,) and np.all(np.isfinite(s0)),
+        check("initial_state", s0.shape, s0.shape == (ode.size,) and np.all(np.isfinite(s0)),
                f"use a finite state vector of length {ode.size}")
     nfev0 = start.nfev if start is not None else 0
     Nw, W = options.samples_per_window, schedule.windows
@@ -477,12 +382,12 @@ def _envelope(ode, samples, W, schedule, options) -> dict:
 
 def _validate(omega_start, omega_end, options) -> RampSchedule:
     for name, w in (("omega_start", omega_start), ("omega_end", omega_end)):
-        _check(name, w, isinstance(w, (int, float, np.floating)) and not isinstance(w, bool)
+        check(name, w, isinstance(w, (int, float, np.floating)) and not isinstance(w, bool)
                and np.isfinite(w) and w > 0, "use a finite frequency > 0")
     if omega_start == omega_end:
         raise InputError("omega_end", omega_end, f"use a frequency different from omega_start = {omega_start}")
     schedule = RampSchedule(float(omega_start), float(omega_end), float(options.rate))
-    _check("omega_end", omega_end, schedule.windows >= 3,
+    check("omega_end", omega_end, schedule.windows >= 3,
            f"the ramp from {omega_start} at rate {options.rate} spans fewer than 3 forcing cycles; "
            "lower the rate or widen the range")
     return schedule

@@ -34,282 +34,17 @@ harmonic balance the power balance closes here only to integration accuracy;
 """
 from __future__ import annotations
 
-import enum
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
-from ..errors import InputError
-from ..options import _Options
+from ..checks import check, count
+from ..errors import SteadyStateStatus
+from ..options import SteadyStateOptions
 from .equations import as_ode, fourier_coefficients
-
-#: solve_ivp methods; the implicit ones get the analytic Jacobian when it exists
-METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
-IMPLICIT = ("Radau", "BDF", "LSODA")
+from .integrate import frequency_field, integrate, ivp_settings
 
 
-def _check(name, value, ok, allowed):
-    if not ok:
-        raise InputError(name, value, allowed)
-
-
-def _positive(name, value):
-    _check(name, value, isinstance(value, (int, float)) and not isinstance(value, bool) and value > 0,
-           "use a number > 0")
-
-
-def _count(name, value, minimum):
-    _check(name, value, isinstance(value, int) and not isinstance(value, bool) and value >= minimum,
-           f"use an integer >= {minimum}")
-
-
-def check_integrator(prefix: str, method, rtol, atol, max_step):
-    """Validate the solve_ivp settings shared by steady states and ramps."""
-    _check(f"{prefix}.method", method, method in METHODS, f"use one of {list(METHODS)}")
-    _positive(f"{prefix}.rtol", rtol)
-    _positive(f"{prefix}.atol", atol)
-    _positive(f"{prefix}.max_step", max_step)
-
-
-def ivp_settings(ode, method, rtol, atol, max_step) -> dict:
-    """Keyword arguments for solve_ivp: tolerances, and the Jacobian for implicit methods."""
-    kw = {"method": method, "rtol": rtol, "atol": atol}
-    if np.isfinite(max_step):
-        kw["max_step"] = max_step
-    if method in IMPLICIT:
-        if ode.has_jacobian:
-            kw["jac"] = lambda T, s: ode.jacobian(s)
-        else:
-            kw["vectorized"] = True   # finite-difference Jacobian in one call
-    return kw
-
-
-class _Crossing:
-    """Terminal solve_ivp event ``g @ y = 0`` in one direction."""
-
-    terminal = True
-
-    def __init__(self, g: np.ndarray, direction: float):
-        self.g = g
-        self.direction = float(direction)
-
-    def __call__(self, t, y):
-        return float(self.g @ y)
-
-
-@dataclass
-class Integration:
-    """Outcome of :func:`integrate` over one time span.
-
-    ``state`` is the state at the end of the span (or where it failed),
-    ``samples`` the states at ``t_eval`` (None without t_eval; on failure
-    those reached before it), ``amplitude``
-    the largest |s_i| at the start and the integrator's steps (only without
-    t_eval), ``last_step`` a step size to start the next span with.
-    """
-
-    success: bool
-    message: str
-    t: float
-    state: np.ndarray
-    samples: np.ndarray | None
-    amplitude: np.ndarray
-    nfev: int
-    segments: int
-    last_step: float | None
-
-
-def _kink_events(G, fun, t, s, fired, skip):
-    """One event per kink, looking for its next zero crossing (away from its current side)."""
-    if not len(G):
-        return [], []
-    g0 = G @ s
-    dg0 = G @ fun(t, s)
-    events, index = [], []
-    for j in range(len(G)):
-        if j in skip:
-            continue
-        # right after a crossing (or exactly at zero) the side is where the argument is heading
-        side = np.sign(dg0[j]) if (j == fired or g0[j] == 0.0) else np.sign(g0[j])
-        if side != 0.0:
-            events.append(_Crossing(G[j], -side))
-            index.append(j)
-    return events, index
-
-
-def integrate(fun, t_span, s0, settings: dict, *, kinks=None, t_eval=None, first_step=None,
-              max_segments: int = 1000) -> Integration:
-    """solve_ivp over ``t_span``, restarted at every zero crossing of ``kinks @ s``.
-
-    The vector field is not smooth where a power-law argument (Delta,
-    Delta') crosses zero; a Runge–Kutta step across that point breaks the
-    error estimate, and the step sequence then varies from period to period
-    (period-end states that scatter at ~1e-7 relative for q = 2 with
-    rtol = 1e-10).  Stopping at the crossings (terminal events located on the
-    dense output) keeps every step inside a smooth piece.
-
-    Parameters
-    ----------
-    fun : callable ``fun(T, s)``
-    t_span : (t0, t1)
-    s0 : (size,) array
-    settings : dict
-        solve_ivp keyword arguments (:func:`ivp_settings`).
-    kinks : (k, size) array, optional
-        Rows g of the non-smooth arguments (``ode.kinks``); none: one plain call.
-    t_eval : array, optional
-        Increasing times in [t0, t1] whose last entry is t1; their states are returned.
-    first_step : float, optional
-    max_segments : int
-        Bound on the restarts (default 1000).
-    """
-    t, t_end = float(t_span[0]), float(t_span[1])
-    s = np.array(s0, dtype=float)
-    G = np.zeros((0, s.size)) if kinks is None else np.asarray(kinks, dtype=float)
-    te = None if t_eval is None else np.asarray(t_eval, dtype=float)
-    tiny = 64.0 * np.finfo(float).eps * max(1.0, abs(t_end))
-    amp, pieces, nfev, fired, skip, last = np.abs(s), [], 0, None, set(), first_step
-    for seg in range(1, max_segments + 1):
-        events, index = _kink_events(G, fun, t, s, fired, skip)
-        nfev += 1 if len(G) else 0
-        opts = dict(settings)
-        if last is not None:
-            opts["first_step"] = min(last, t_end - t)
-        if te is not None:
-            opts["t_eval"] = te[te >= t] if seg == 1 else te[te > t]
-        sol = solve_ivp(fun, (t, t_end), s, events=events or None, **opts)
-        nfev += sol.nfev
-        if te is not None:
-            pieces.append(np.asarray(sol.y, dtype=float).reshape(s.size, -1))  # a span may hold no sample
-        else:
-            amp = np.maximum(amp, np.max(np.abs(sol.y), axis=1))
-            if sol.t.size >= 3:
-                last = float(sol.t[-2] - sol.t[-3])
-        if sol.status == -1:
-            partial = np.hstack(pieces) if te is not None else None
-            return Integration(False, sol.message, float(sol.t[-1]) if sol.t.size else t, s, partial, amp, nfev, seg,
-                               last)
-        if sol.status == 1:
-            hit = [(ev[0], j) for j, ev in enumerate(sol.t_events) if ev.size]
-            t_new, i = min(hit)
-            skip = {index[i]} if t_new - t <= tiny else set()
-            s = np.array(sol.y_events[i][0], dtype=float)
-            fired, t = index[i], float(t_new)
-            if t_end - t > tiny:
-                continue
-        else:
-            s = np.array(sol.y[:, -1], dtype=float)
-        samples = None
-        if te is not None:
-            samples = np.hstack(pieces)
-            if samples.shape[1] < te.size:       # a crossing within rounding of t1 ended the span
-                samples = np.hstack([samples, np.repeat(s[:, None], te.size - samples.shape[1], axis=1)])
-        return Integration(True, "reached the end of the span", t_end, s, samples, amp, nfev, seg, last)
-    return Integration(False, f"more than {max_segments} zero crossings of a non-smooth argument in one span "
-                       "(chattering near zero); set split_at_kinks=False", t, s, None, amp, nfev, max_segments, last)
-
-
-@dataclass(frozen=True)
-class SteadyStateOptions(_Options):
-    """Settings of :func:`steady_state`.
-
-    Attributes
-    ----------
-    method : str
-        solve_ivp method (default ``"DOP853"``).  Use ``"Radau"`` for many
-        hull modes: the high elastic modes (Xi_n growing like n^2) make the
-        system stiff.
-    rtol, atol : float
-        Integrator tolerances (defaults 1e-10, 1e-12).  The power laws with
-        p or q < 1 are not smooth at zero; Runge–Kutta still converges with
-        tight tolerances, at more steps near the zero crossings.
-    max_step : float
-        Largest integrator step in T (default inf).
-    tol : float
-        Steady when the relative change of the period-end state is below this
-        (default 1e-9; see the module docstring for the scaling).
-    consecutive : int
-        ... for this many periods in a row (default 2).
-    max_periods : int
-        Period budget before giving up with status ``max-periods`` (default 5000).
-    samples : int
-        Equidistant samples of the analysed period (default 1024 = 2^10).
-    scale_floor : float
-        Components smaller than this fraction of the largest one are measured
-        against it instead of their own size (default 1e-3).
-    split_at_kinks : bool
-        Restart the integrator at the zero crossings of the non-smooth
-        arguments (:func:`integrate`; default True).  Without it the
-        period-end states of a q = 2 isolator scatter at about 1e-7 and a
-        tol of 1e-9 is never met.
-    max_subharmonic : int
-        Also compare the period-end state with the one m = 2 .. max_subharmonic
-        periods back; a response repeating every m periods (and not every
-        period) stops with status ``subharmonic`` (default 3; 1 disables).
-    subharmonic_gap : float
-        ... provided its one-period change stays above this (default 1e-3; an
-        oscillating transient can return close to an earlier state while it
-        decays, a subharmonic orbit differs from itself by O(1) after one period).
-    """
-
-    method: str = "DOP853"
-    rtol: float = 1e-10
-    atol: float = 1e-12
-    max_step: float = float("inf")
-    tol: float = 1e-9
-    consecutive: int = 2
-    max_periods: int = 5000
-    samples: int = 1024
-    scale_floor: float = 1e-3
-    split_at_kinks: bool = True
-    max_subharmonic: int = 3
-    subharmonic_gap: float = 1e-3
-
-    def __post_init__(self):
-        check_integrator("steady_state", self.method, self.rtol, self.atol, self.max_step)
-        _positive("steady_state.tol", self.tol)
-        _positive("steady_state.scale_floor", self.scale_floor)
-        _count("steady_state.consecutive", self.consecutive, 1)
-        _count("steady_state.max_periods", self.max_periods, 1)
-        _count("steady_state.samples", self.samples, 3)
-        _count("steady_state.max_subharmonic", self.max_subharmonic, 1)
-        _positive("steady_state.subharmonic_gap", self.subharmonic_gap)
-        _check("steady_state.split_at_kinks", self.split_at_kinks, isinstance(self.split_at_kinks, bool),
-               "use true or false")
-
-
-class SteadyStateStatus(enum.Enum):
-    """Outcome of :func:`steady_state`."""
-
-    CONVERGED = "converged"
-    SUBHARMONIC = "subharmonic"
-    MAX_PERIODS = "max-periods"
-    INTEGRATION_FAILED = "integration-failed"
-
-    @property
-    def success(self) -> bool:
-        return self is SteadyStateStatus.CONVERGED
-
-    @property
-    def advice(self) -> str:
-        return _ADVICE[self]
-
-
-_ADVICE = {
-    SteadyStateStatus.CONVERGED: "the period-end state stopped changing",
-    SteadyStateStatus.SUBHARMONIC: (
-        "the response is periodic with a multiple of the forcing period (a subharmonic orbit, which "
-        "the harmonic balance in multiples of Omega cannot represent); the analysed period is one of "
-        "several different ones, start elsewhere (e.g. state_from_hb) to reach the primary response"
-    ),
-    SteadyStateStatus.MAX_PERIODS: (
-        "increase max_periods, start from a harmonic-balance solution (state_from_hb), or loosen tol; "
-        "a contraction near 1 means a lightly damped transient, a change that does not shrink means "
-        "the response is not periodic with the forcing period (subharmonic, quasi-periodic or chaotic)"
-    ),
-    SteadyStateStatus.INTEGRATION_FAILED: "tighten rtol/atol, set max_step, or use method='Radau'",
-}
 
 
 @dataclass
@@ -390,18 +125,6 @@ class SteadyStateResult:
 
 # ---------------------------------------------------------------- helpers
 
-def frequency_field(ode, Omega: float):
-    """``fun(T, s)`` for solve_ivp with the load ``Re(A(Omega) e^{i Omega T})`` at fixed Omega."""
-    A = np.array(ode.forcing(Omega), dtype=complex)
-    Ar, Ai = A.real.copy(), A.imag.copy()
-
-    def fun(T, s):
-        th = Omega * T
-        return ode.rhs(s, Ar * np.cos(th) - Ai * np.sin(th))
-
-    return fun
-
-
 def relative_change(s_new, s_old, amplitude, scale_floor: float, atol: float) -> float:
     """``max_i |s_new - s_old|_i / max(a_i, scale_floor max_j a_j, atol)``."""
     scale = np.maximum(amplitude, max(scale_floor * float(np.max(amplitude)), atol))
@@ -420,15 +143,15 @@ def state_from_hb(residual, x, Omega: float) -> np.ndarray:
 
 
 def _validate(ode, Omega, harmonics, initial_state, options):
-    _check("omega", Omega, isinstance(Omega, (int, float, np.floating)) and np.isfinite(Omega) and Omega > 0,
+    check("omega", Omega, isinstance(Omega, (int, float, np.floating)) and np.isfinite(Omega) and Omega > 0,
            "use a finite frequency > 0")
-    _count("harmonics", harmonics, 0)
-    _check("harmonics", harmonics, 2 * harmonics + 1 <= options.samples,
+    count("harmonics", harmonics, 0)
+    check("harmonics", harmonics, 2 * harmonics + 1 <= options.samples,
            f"use 2H+1 <= samples = {options.samples}")
     if initial_state is None:
         return np.zeros(ode.size)
     s0 = np.array(initial_state, dtype=float).ravel()
-    _check("initial_state", s0.shape, s0.shape == (ode.size,) and np.all(np.isfinite(s0)),
+    check("initial_state", s0.shape, s0.shape == (ode.size,) and np.all(np.isfinite(s0)),
            f"use a finite state vector of length {ode.size}")
     return s0
 

@@ -1,0 +1,45 @@
+"""``compare``: continuation plus naive up and down sweeps, each sweep jump matched to a fold."""
+from __future__ import annotations
+
+from ..config import load_config
+from ..options import ContinuationOptions, NewtonOptions, StabilityOptions, SweepOptions
+from ..postprocess.jumps import match_jumps
+from .sweep import sweep
+from .trace import trace
+
+
+def compare(config, *, step: float | None = None, name: str = "continuation", raise_on_failure: bool = True,
+            should_stop=None, options: ContinuationOptions | None = None, sweep_options: SweepOptions | None = None,
+            newton_options: NewtonOptions | None = None, stability_options: StabilityOptions | None = None,
+            **overrides) -> dict:
+    """Continuation plus naive up and down sweeps, each sweep jump matched to a fold.
+
+    Parameters
+    ----------
+    config : path, dict or Config
+    step : float, optional
+        Sweep step (default ``analysis.sweep_step``).
+    name : str
+        Name of the continuation branch.
+    raise_on_failure, should_stop, options, sweep_options, newton_options, stability_options
+        As for :func:`hbcont.trace` and :func:`hbcont.sweep`.
+    **overrides
+        ``[analysis]`` keys.
+
+    Returns
+    -------
+    dict of three branches (``continuation``, ``sweep-up``, ``sweep-down``).  The
+    sweeps' ``jumps`` tables gain the columns ``nearest_fold`` (Omega of the
+    nearest located fold), ``fold_distance`` (0 when the fold lies inside the
+    jump step, else its distance from the step) and ``within_step`` (bool)
+    (:func:`hbcont.postprocess.jumps.match_jumps`).
+    """
+    cfg = load_config(config).with_overrides(**overrides)
+    branches = {"continuation": trace(cfg, name=name, raise_on_failure=raise_on_failure, should_stop=should_stop,
+                                      options=options, stability_options=stability_options)}
+    for direction in ("up", "down"):
+        b = sweep(cfg, direction, step, raise_on_failure=raise_on_failure, should_stop=should_stop,
+                  options=sweep_options, newton_options=newton_options, stability_options=stability_options)
+        b.jumps = match_jumps(b.jumps, branches["continuation"].folds)
+        branches[b.name] = b
+    return branches

@@ -1,0 +1,73 @@
+"""``sweep``: the paper's naive frequency sweep, up or down, with its jumps."""
+from __future__ import annotations
+
+import numpy as np
+
+from ..branch import Branch
+from ..checks import positive
+from ..config import load_config
+from ..continuation.sweep import natural_sweep
+from ..errors import ConvergenceError
+from ..options import NewtonOptions, StabilityOptions, SweepOptions
+from ..postprocess.jumps import jump_table
+from ..problem import build_system
+from ..stability.multipliers import is_stable, points_multipliers, stack_multipliers
+from ._common import check_option_types, choice
+
+
+def sweep(config, direction: str = "up", step: float | None = None, *, name: str | None = None,
+          options: SweepOptions | None = None, newton_options: NewtonOptions | None = None, stability: bool = True,
+          stability_options: StabilityOptions | None = None, raise_on_failure: bool = True,
+          should_stop=None, **overrides) -> Branch:
+    """Naive frequency sweep (the paper's method, section 7.2.2), up or down.
+
+    Parameters
+    ----------
+    config : path, dict or Config
+    direction : "up" or "down"
+    step : float, optional
+        Frequency step; default ``analysis.sweep_step``.
+    options, newton_options, stability_options : optional option sets
+    stability : bool
+        Multipliers and labels at every point (default True).
+    raise_on_failure : bool
+        Raise :class:`ConvergenceError` (carrying the partial branch) on a numerical failure.
+    should_stop : callable, optional
+        Polled after every point; True ends the sweep with ``user-stop``.
+    **overrides
+        ``[analysis]`` keys (harmonics, omega_min, omega_max, method, ...).
+
+    Returns
+    -------
+    Branch of kind ``"sweep-up"`` or ``"sweep-down"`` with its ``jumps``.
+    """
+    choice("direction", direction, ("up", "down"))
+    if step is not None:
+        positive("step", step)
+    check_option_types(options=(options, SweepOptions), newton_options=(newton_options, NewtonOptions),
+                       stability_options=(stability_options, StabilityOptions))
+    cfg = load_config(config).with_overrides(**overrides)
+    a = cfg.analysis
+    opts = options or SweepOptions()
+    opts = opts.replace(step=float(step if step is not None else (a["sweep_step"] if options is None else opts.step)))
+    system = build_system(cfg)
+    lo, hi = a["omega_min"], a["omega_max"]
+    start, end = (lo, hi) if direction == "up" else (hi, lo)
+    result = natural_sweep(system, start, end, options=opts, newton_options=newton_options or NewtonOptions(),
+                           should_stop=should_stop)
+    kind = f"sweep-{direction}"
+    attrs = {"message": result.message, "failed_attempts": result.failed_attempts, "sweep_step": opts.step,
+             "config": cfg.text}
+    branch = Branch.from_solutions(system, result.lam, result.x, name=name or kind, kind=kind, attrs=attrs,
+                                   termination=result.termination)
+    branch.arrays["newton_iterations"] = result.newton_iterations.astype(float)
+    if len(branch):
+        branch.jumps = jump_table(result.jumps, branch.amplitude)
+        if stability:
+            sopts = stability_options or StabilityOptions()
+            mus = points_multipliers(system, list(result.x), result.lam, sopts)
+            branch.arrays["stable"] = np.array([is_stable(m, sopts) for m in mus])
+            branch.arrays["multipliers"] = stack_multipliers(mus)
+    if raise_on_failure and result.termination.failed:
+        raise ConvergenceError(result.message, partial=branch)
+    return branch

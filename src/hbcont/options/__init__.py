@@ -1,0 +1,26 @@
+"""Frozen, validated option sets, one per component.
+
+Every tolerance and limit a solver uses is a documented field here with its
+default; function bodies hold no tuning numbers.  Invariants are checked in
+``__post_init__`` and a violation raises :class:`hbcont.errors.InputError`
+quoting the bad value (:mod:`hbcont.checks`).  ``replace(**changes)`` gives a
+validated copy, ``to_dict()`` a plain view for provenance.
+
+=================  =====================================================
+module             options
+=================  =====================================================
+``continuation``   :class:`NewtonOptions`, :class:`SweepOptions`, :class:`ContinuationOptions`, :class:`PieceOptions`
+``hb``             :class:`HBOptions`
+``stability``      :class:`StabilityOptions`, :class:`ShootingOptions`
+``timedomain``     :class:`SteadyStateOptions`, :class:`RampOptions`
+=================  =====================================================
+"""
+from .base import IMPLICIT, METHODS, _Options, check_integrator
+from .continuation import ContinuationOptions, FoldCurveOptions, NewtonOptions, PieceOptions, SweepOptions
+from .hb import QUADRATURES, HBOptions
+from .stability import FD_SCHEMES, MONODROMY, ShootingOptions, StabilityOptions
+from .timedomain import RampOptions, SteadyStateOptions
+
+__all__ = ["NewtonOptions", "SweepOptions", "ContinuationOptions", "PieceOptions", "FoldCurveOptions", "HBOptions", "StabilityOptions",
+           "ShootingOptions", "SteadyStateOptions", "RampOptions", "QUADRATURES", "MONODROMY", "FD_SCHEMES", "METHODS",
+           "IMPLICIT", "check_integrator", "_Options"]

@@ -1,0 +1,33 @@
+"""The base of every option class: validated ``replace`` and a plain-dict view."""
+from __future__ import annotations
+
+import dataclasses
+
+from ..checks import check, positive, positive_or_inf
+from ..errors import InputError
+
+#: solve_ivp methods; the implicit ones get the analytic Jacobian when it exists
+METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
+IMPLICIT = ("Radau", "BDF", "LSODA")
+
+
+def check_integrator(prefix: str, method, rtol, atol, max_step):
+    """Validate the solve_ivp settings shared by steady states, ramps and shooting."""
+    check(f"{prefix}.method", method, method in METHODS, f"use one of {list(METHODS)}")
+    positive(f"{prefix}.rtol", rtol)
+    positive(f"{prefix}.atol", atol)
+    positive_or_inf(f"{prefix}.max_step", max_step)
+
+
+class _Options:
+    """Mixin: ``replace`` with validation and a plain-dict view for provenance."""
+
+    def replace(self, **changes):
+        names = {f.name for f in dataclasses.fields(self)}
+        for key in changes:
+            if key not in names:
+                raise InputError(type(self).__name__, key, f"known options are {sorted(names)}")
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict:
+        return {k: (v.value if hasattr(v, "value") else v) for k, v in dataclasses.asdict(self).items()}

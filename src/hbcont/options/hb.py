@@ -1,0 +1,90 @@
+"""Options of the harmonic-balance discretisation."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..checks import check, count, positive
+from .base import _Options
+
+#: the quadratures of :func:`hbcont.hb.aft.make_quadrature`
+QUADRATURES = ("auto", "uniform", "zero-crossing")
+
+
+@dataclass(frozen=True)
+class HBOptions(_Options):
+    """The harmonic-balance discretisation (:mod:`hbcont.hb`).
+
+    Attributes
+    ----------
+    time_samples : int
+        N of the sample grid that carries the uniform AFT and brackets the zero
+        crossings; 0 (default) takes ``max(min_time_samples, samples_per_coefficient (2H+1))``.
+    min_time_samples, samples_per_coefficient : int
+        See ``time_samples`` (defaults 64 and 8).
+    quadrature : {"auto", "uniform", "zero-crossing"}
+        How force laws are integrated (:func:`hbcont.hb.aft.make_quadrature`): "auto"
+        (default) is exact for linear laws, the minimal uniform grid for polynomial
+        laws, the zero-crossing Gauss–Jacobi quadrature otherwise.
+    nodes : int
+        Gauss–Jacobi nodes per interval between zero crossings; 0 (default) takes
+        ``max(min_nodes, nodes_per_harmonic H)``.
+    min_nodes, nodes_per_harmonic : int
+        See ``nodes`` (defaults 32 and 4: at H = 41, 32 nodes left errors of 1e-4).
+    zero_iterations : int
+        Newton iterations (safeguarded by bisection) refining each zero crossing (default 40).
+    zero_step : float
+        A zero is converged when the Newton step in the phase is below ``zero_step / sqrt(H)``
+        (default 1e-8: the next error is about H step^2, i.e. 1e-16).
+    slope_floor : float
+        Where a one-signed power law with exponent < 1 has its slope evaluated on the
+        grid, |u| is floored at this fraction of max |u| (default 1e-12; the documented
+        regularisation of an orbit that touches zero between samples).
+    grazing_threshold : float
+        A law with exponent < 1 "grazes" zero when its signal's smallest |local extremum|
+        is below this fraction of its maximum (default 1e-4).
+    grazing_samples : int
+        Samples per period of the grazing diagnostic (default 8192).
+    scan_per_decade, scan_decades : float
+        Amplitude scan of the fresh starts of one-coordinate MDOF models: points per decade
+        (default 40) over this many decades around the linear response (default 9).
+    peak_samples_per_harmonic : int
+        Grid of the peak search max |u(theta)| per harmonic (default 64; refined by Newton).
+    peak_newton : int
+        Newton steps refining the peak (default 4).
+    """
+
+    time_samples: int = 0
+    min_time_samples: int = 64
+    samples_per_coefficient: int = 8
+    quadrature: str = "auto"
+    nodes: int = 0
+    min_nodes: int = 32
+    nodes_per_harmonic: int = 4
+    zero_iterations: int = 40
+    zero_step: float = 1e-8
+    slope_floor: float = 1e-12
+    grazing_threshold: float = 1e-4
+    grazing_samples: int = 8192
+    scan_per_decade: int = 40
+    scan_decades: float = 9.0
+    peak_samples_per_harmonic: int = 64
+    peak_newton: int = 4
+
+    def __post_init__(self):
+        count("hb.time_samples", self.time_samples, 0)
+        count("hb.nodes", self.nodes, 0)
+        for name in ("min_time_samples", "samples_per_coefficient", "min_nodes", "nodes_per_harmonic",
+                     "zero_iterations", "grazing_samples", "scan_per_decade", "peak_samples_per_harmonic",
+                     "peak_newton"):
+            count(f"hb.{name}", getattr(self, name), 1)
+        for name in ("zero_step", "slope_floor", "grazing_threshold", "scan_decades"):
+            positive(f"hb.{name}", getattr(self, name))
+        check("hb.quadrature", self.quadrature, self.quadrature in QUADRATURES, f"use one of {list(QUADRATURES)}")
+
+    def samples(self, H: int) -> int:
+        """The grid size N for H harmonics."""
+        return self.time_samples or max(self.min_time_samples, self.samples_per_coefficient * (2 * H + 1))
+
+    def nodes_for(self, H: int) -> int:
+        """Gauss–Jacobi nodes per interval for H harmonics."""
+        return self.nodes or max(self.min_nodes, self.nodes_per_harmonic * H)

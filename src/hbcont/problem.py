@@ -1,0 +1,237 @@
+"""Config -> model -> one :class:`System`: the problem every analysis works on.
+
+:func:`build_model` turns a validated config into the model it describes (the
+paper's ship, a Duffing oscillator, the two-DOF chain); :func:`build_system`
+wraps the model's harmonic-balance residual (:mod:`hbcont.hb`) in a
+:class:`System`, which adds what a branch stores about each solution (power
+flow, peak, the model's scales) and implements the protocol of
+:class:`hbcont._typing.System` that the drivers in :mod:`hbcont.analyses`
+and the algorithms below them rely on.  The choice of residual and of
+observables is made here, once, from the config's model; nothing downstream
+looks at classes.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+from . import __version__
+from .checks import check, count
+from .config import SECTIONS, load_config
+from .errors import InputError
+from .hb.first_harmonic import PaperFirstHarmonic
+from .hb.mdof_residual import MDOFHarmonicBalance
+from .hb.ship_residual import ShipHarmonicBalance
+from .models.mdof import duffing, two_dof
+from .models.ship import EquipmentParameters, IsolatorParameters, ShipModel, ShipParameters, WaveParameters
+from .options import QUADRATURES, HBOptions
+from .postprocess.power import mdof_observables, ship_observables
+
+#: per-point arrays of a branch with no points (what an empty observables call returns)
+EMPTY_OBSERVABLES = ("amplitude", "peak", "E_k", "P_in", "P_a", "P_fluid", "balance")
+#: the largest time grid accepted from the API (samples per period)
+MAX_TIME_SAMPLES = 2 ** 20
+
+
+def build_model(config):
+    """The model a config describes.
+
+    Parameters
+    ----------
+    config : path, dict or Config
+
+    Returns
+    -------
+    ShipModel or MDOFModel
+        ``model = "ship"``: the paper's model in nondimensional form (eqs. 10–12);
+        ``"duffing"`` and ``"two-dof"``: :mod:`hbcont.models.mdof`.
+
+    Raises
+    ------
+    InputError
+        An invalid config (one line naming the key).
+    """
+    cfg = load_config(config)
+    s = cfg.sections
+    if cfg.model == "ship":
+        return ShipModel.from_parameters(
+            ShipParameters(**s["ship"]), EquipmentParameters(**s["equipment"]),
+            IsolatorParameters(**s["isolator"]), WaveParameters(**s["wave"]))
+    if cfg.model == "duffing":
+        return duffing(**s["duffing"])
+    if cfg.model == "two-dof":
+        t = dict(s["two-dof"])
+        return two_dof(k3=t.pop("cubic"), force=(t.pop("force1"), t.pop("force2")), **t)
+    raise InputError("model", cfg.model, f"use one of {list(SECTIONS)}")
+
+
+def build_system(config, *, method: str | None = None, time_samples: int | None = None,
+                 quadrature: str = "auto", options: HBOptions | None = None) -> "System":
+    """The residual system (unknowns, R, Jacobians, observables) for a config.
+
+    Parameters
+    ----------
+    config : path, dict or Config
+    method : {"hbm", "paper"}, optional
+        Default ``analysis.method``.  ``"hbm"``: the multi-harmonic balance
+        (:mod:`hbcont.hb.ship_residual`, :mod:`hbcont.hb.mdof_residual`);
+        ``"paper"``: the paper's closed-form first harmonic (ship, H = 1 only).
+    time_samples : int, optional
+        N of the AFT grid (``HBOptions.time_samples``).
+    quadrature : {"auto", "uniform", "zero-crossing"}
+        ``HBOptions.quadrature``.
+    options : HBOptions, optional
+        All discretisation settings (``time_samples`` and ``quadrature`` override it).
+
+    Returns
+    -------
+    System
+
+    Examples
+    --------
+    >>> import hbcont
+    >>> s = hbcont.build_system({"model": "duffing", "duffing": {"damping": 0.04, "cubic": 1.0, "force": 0.3},
+    ...                          "analysis": {"harmonics": 3, "omega_min": 0.5, "omega_max": 3.0}})
+    >>> s.n_unknowns, s.harmonics
+    (7, 3)
+    """
+    cfg = load_config(config)
+    opts = _hb_options(options, time_samples, quadrature)
+    model = build_model(cfg)
+    H = cfg.analysis["harmonics"]
+    method = method or cfg.analysis["method"]
+    if method not in ("hbm", "paper"):
+        raise InputError("method", method, 'use "hbm" or "paper"')
+    if cfg.model == "ship":
+        if method == "paper":
+            if H != 1:
+                raise InputError("analysis.method", "paper", "the paper's closed form has harmonics = 1 only")
+            return System(PaperFirstHarmonic(model), ship_observables, _ship_attrs)
+        return System(ShipHarmonicBalance(model, H, options=opts), ship_observables, _ship_attrs)
+    return System(MDOFHarmonicBalance(model, H, options=opts), mdof_observables, _mdof_attrs)
+
+
+def _hb_options(options, time_samples, quadrature) -> HBOptions:
+    if options is not None and not isinstance(options, HBOptions):
+        raise InputError("options", type(options).__name__, "pass a hbcont.options.HBOptions")
+    opts = options or HBOptions()
+    if time_samples is not None:
+        count("time_samples", time_samples, 1)
+        check("time_samples", time_samples, time_samples <= MAX_TIME_SAMPLES, f"use at most {MAX_TIME_SAMPLES}")
+        opts = opts.replace(time_samples=int(time_samples))
+    check("quadrature", quadrature, quadrature in QUADRATURES, f"use one of {list(QUADRATURES)}")
+    if quadrature != "auto":
+        opts = opts.replace(quadrature=quadrature)
+    return opts
+
+
+def _ship_attrs(model) -> dict:
+    return {"p": model.p, "q": model.q, "Omega0": model.Omega0, "power_scale": model.power_scale, "model": "ship"}
+
+
+def _mdof_attrs(model) -> dict:
+    return {"model": model.name, "Omega0": 1.0, "power_scale": 1.0}
+
+
+@dataclass(eq=False)
+class System:
+    """A harmonic-balance residual plus what a branch stores about each of its solutions.
+
+    Implements :class:`hbcont._typing.System`: the residual protocol (delegated to
+    ``res``), ``observables_batch`` (power flow and peak by the model's observer)
+    and ``attrs`` (the model's scales, for the stored branch).
+
+    Attributes
+    ----------
+    res : HarmonicBalance
+        The residual (:class:`~hbcont.hb.ship_residual.ShipHarmonicBalance`,
+        :class:`~hbcont.hb.first_harmonic.PaperFirstHarmonic` or
+        :class:`~hbcont.hb.mdof_residual.MDOFHarmonicBalance`).
+    observer : callable
+        ``observer(res, lams, X) -> dict`` of per-point arrays (:mod:`hbcont.postprocess.power`).
+    describe : callable
+        ``describe(model) -> dict`` of scalars for the branch attributes.
+    """
+
+    res: object
+    observer: Callable
+    describe: Callable
+
+    # ------------------------------------------------------------ residual protocol
+    @property
+    def model(self):
+        return self.res.model
+
+    @property
+    def harmonics(self) -> int:
+        return self.res.harmonics
+
+    @property
+    def n_unknowns(self) -> int:
+        return self.res.n_unknowns
+
+    def residual(self, x, lam):
+        return self.res.residual(x, lam)
+
+    def linearize(self, x, lam, need_lambda=True):
+        return self.res.linearize(x, lam, need_lambda)
+
+    def initial_guess(self, lam):
+        return self.res.initial_guess(lam)
+
+    def candidate_starts(self, lam):
+        """Start values (an iterable; computed lazily where expensive)."""
+        return self.res.candidate_starts(lam)
+
+    def coefficients(self, x):
+        return self.res.coefficients(x)
+
+    def from_coefficients(self, c):
+        return self.res.from_coefficients(c)
+
+    def to_harmonics(self, x, Omega):
+        return self.res.to_harmonics(x, Omega)
+
+    def linear_response(self, x, Omega):
+        return self.res.linear_response(x, Omega)
+
+    def variational_system(self, x, lam, m_max=None, mode_cutoff=None):
+        """Linearised equations of motion about solution x (for Hill's method and the monodromy)."""
+        return self.res.variational_system(x, lam, m_max, mode_cutoff)
+
+    def variational_systems(self, xs, lams, m_max=None, mode_cutoff=None) -> list:
+        """:meth:`variational_system` for many solutions (vectorised where the residual can)."""
+        return self.res.variational_systems(xs, lams, m_max, mode_cutoff)
+
+    def grazing(self, x, lam) -> list:
+        return self.res.grazing(x, lam)
+
+    def stall_note(self, x, lam) -> str:
+        """Why a step size collapsed at (x, lam) when the residual knows: a law with exponent below 1
+        grazing zero there (a sentence fragment), else ""."""
+        found = self.grazing(x, lam)
+        if not found:
+            return ""
+        return (f"at the last point (Omega = {lam:.10g}) {'; '.join(found)}: a force law with exponent below 1 is "
+                f"not differentiable where a zero pair is born, so Newton cannot cross this grazing point (a "
+                f"property of the model, not of the step size; `trace` goes on from the other end of the window).")
+
+    # ------------------------------------------------------------ what a branch stores
+    def observables_batch(self, lams, X) -> dict:
+        """Per-point arrays of the solutions X at lams (amplitude, peak, power flow, balance)."""
+        lams = np.asarray(lams, dtype=float)
+        if not lams.size:
+            return {k: np.zeros(0) for k in EMPTY_OBSERVABLES}
+        return {k: np.asarray(v, dtype=float) for k, v in self.observer(self.res, lams, np.asarray(X)).items()}
+
+    def attrs(self) -> dict:
+        """Branch attributes describing the model: harmonics, exponents, scales, hbcont version."""
+        out = {"harmonics": self.harmonics}
+        out.update(self.describe(self.model))
+        out["hbcont_version"] = __version__
+        return out
+
+
+__all__ = ["build_model", "build_system", "System"]

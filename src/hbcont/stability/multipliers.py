@@ -1,0 +1,114 @@
+"""Floquet multipliers of harmonic-balance solutions: Hill's method or the monodromy, point by point or stacked.
+
+For each solution the variational system (:class:`hbcont.hb.variational.PeriodicLinearSystem`)
+comes from the residual; ``StabilityOptions.method`` picks Hill's method
+(:mod:`hbcont.stability.hill`) or the monodromy of the variational equations
+(:mod:`hbcont.stability.monodromy`) — with ``"auto"`` Hill wherever its truncated spectrum
+resolves the system (the fastest natural frequency of the mean linearised system times
+``hill_margin`` at most (H_s + 1/2) Omega), the monodromy elsewhere.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import InputError
+from ..options import StabilityOptions
+from .hill import floquet_exponents_batch, floquet_multipliers
+from .monodromy import fastest_frequency, mean_matrix, monodromy_multipliers
+
+
+def hill_harmonics(system, options: StabilityOptions, n_states: int) -> int:
+    """H_s of the Hill matrix: the requested (or the solution's) H, capped by ``options.max_size``."""
+    H = system.harmonics if options.harmonics is None else options.harmonics
+    cap = max(1, (options.max_size // max(n_states, 1) - 1) // 2)
+    return int(min(H, cap))
+
+
+def check_options(options):
+    """``options`` must be a :class:`StabilityOptions`."""
+    if not isinstance(options, StabilityOptions):
+        raise InputError("stability_options", type(options).__name__, "pass a hbcont.options.StabilityOptions")
+
+
+def choose_method(system, psys, Hs: int, options: StabilityOptions) -> str:
+    """``options.method``, with "auto" resolved for this point (see :class:`StabilityOptions`)."""
+    method = options.method
+    if method != "auto":
+        return method
+    if system.harmonics < options.monodromy_min_harmonics:
+        return "hill"
+    limit = (Hs + 0.5) * psys.Omega / options.hill_margin
+    # |eigenvalue| <= max row sum (Gershgorin): skip the eigen-solve when that already decides
+    resolved = np.abs(mean_matrix(psys)).sum(axis=1).max() <= limit or fastest_frequency(psys) <= limit
+    return "hill" if resolved else "monodromy"
+
+
+def _monodromy(psys, options: StabilityOptions):
+    return monodromy_multipliers(psys, phase_step=options.monodromy_phase_step,
+                                 min_steps=options.monodromy_min_steps)
+
+
+def points_multipliers(system, xs, lams, options: StabilityOptions, should_stop=None):
+    """Floquet multipliers of many solutions ``(x_i, lam_i)``: a list of arrays, largest modulus first.
+
+    The same numbers as :func:`point_multipliers` point by point; the points
+    solved by Hill's method are grouped by problem size and their Hill matrices
+    built and eigen-solved as stacks of up to ``options.hill_chunk`` (the Python
+    cost per point is what dominates small systems).
+
+    Returns
+    -------
+    list of complex arrays, or None when ``should_stop()`` becomes true (polled at every point).
+    """
+    check_options(options)
+    H = system.harmonics if options.harmonics is None else options.harmonics
+    out = [None] * len(xs)
+    groups = {}
+    systems = system.variational_systems(xs, lams, 2 * H, mode_cutoff=options.mode_cutoff) if len(xs) else []
+    for i, psys in enumerate(systems):
+        if should_stop is not None and should_stop():
+            return None
+        Hs = hill_harmonics(system, options, psys.n)
+        if choose_method(system, psys, Hs, options) == "monodromy":
+            out[i] = _monodromy(psys, options)
+        else:
+            groups.setdefault((psys.n, psys.B.shape[0], Hs), []).append((i, psys))
+    chunk = options.hill_chunk
+    for (_, _, Hs), items in groups.items():
+        for start in range(0, len(items), chunk):
+            part = items[start:start + chunk]
+            if should_stop is not None and should_stop():
+                return None
+            exps = floquet_exponents_batch([ps for _, ps in part], Hs, options.sorting)
+            for (i, ps), ex in zip(part, exps):
+                out[i] = np.exp(ex * ps.period)
+    return out
+
+
+def point_multipliers(system, x, lam, options: StabilityOptions):
+    """Floquet multipliers of one solution (Hill's method or the monodromy matrix, ``options.method``)."""
+    check_options(options)
+    H = system.harmonics if options.harmonics is None else options.harmonics
+    psys = system.variational_system(x, lam, 2 * H, mode_cutoff=options.mode_cutoff)
+    Hs = hill_harmonics(system, options, psys.n)
+    if choose_method(system, psys, Hs, options) == "monodromy":
+        return _monodromy(psys, options)
+    return floquet_multipliers(psys, Hs, options.sorting)
+
+
+def stack_multipliers(mus) -> np.ndarray:
+    """Multipliers of several points as one (n, k) array, padded with nan (k may vary along a branch)."""
+    k = max((np.size(m) for m in mus), default=0)
+    out = np.full((len(mus), k), np.nan, dtype=complex)
+    for i, m in enumerate(mus):
+        out[i, :np.size(m)] = m
+    return out
+
+
+def is_stable(mu, options: StabilityOptions) -> bool:
+    """All |mu| <= 1 + tol."""
+    return bool(np.max(np.abs(mu)) <= 1.0 + options.tol)
+
+
+__all__ = ["points_multipliers", "point_multipliers", "stack_multipliers", "hill_harmonics", "choose_method",
+           "is_stable"]
