@@ -10,7 +10,7 @@ The public API (design.md section 4.4)::
 ``import hbcont`` does not import matplotlib or h5py; ``save``/``load`` import
 h5py when called.
 """
-__version__ = "0.1.0"
+from ._version import __version__  # noqa: E402
 
 from .branch import Branch, Table  # noqa: E402
 from .config import Config, load_config  # noqa: E402

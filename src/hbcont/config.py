@@ -16,6 +16,7 @@ from typing import Any, Callable
 
 from .checks import integer, real
 from .errors import InputError
+from .limits import MAX_ELASTIC_MODES, MAX_EXPONENT, MAX_HARMONICS
 
 # --------------------------------------------------------------- validators
 
@@ -44,7 +45,8 @@ def _ge0(unit, default=None, required=False):
 
 
 def _exponent(default=None, required=False):
-    return _num("use an exponent with 0 < value <= 10", lambda v: 0 < v <= 10, default, required)
+    return _num(f"use an exponent with 0 < value <= {MAX_EXPONENT:g}", lambda v: 0 < v <= MAX_EXPONENT, default,
+                required)
 
 
 SHIP_KEYS = {
@@ -55,7 +57,8 @@ SHIP_KEYS = {
     "EI": _gt0("N m^2, bending stiffness", required=True),
     "added_mass": _ge0("kg/m, added mass per length rho_a", default=0.0),
     "fluid_damping": _ge0("N s/m^2, fluid damping per length b", required=True),
-    "elastic_modes": Key(int, "use an integer from 0 (rigid ship) to 2000", lambda v: 0 <= v <= 2000, 3),
+    "elastic_modes": Key(int, f"use an integer from 0 (rigid ship) to {MAX_ELASTIC_MODES}",
+                         lambda v: 0 <= v <= MAX_ELASTIC_MODES, 3),
     "water_density": _gt0("kg/m^3", default=1025.0),
     "gravity": _gt0("m/s^2", default=9.81),
 }
@@ -90,7 +93,7 @@ TWO_DOF_KEYS = {
     "force2": _num("use a finite number (force amplitude on mass 2)", lambda v: True, default=0.0),
 }
 ANALYSIS_KEYS = {
-    "harmonics": Key(int, "use an integer from 1 to 100", lambda v: 1 <= v <= 100, 1),
+    "harmonics": Key(int, f"use an integer from 1 to {MAX_HARMONICS}", lambda v: 1 <= v <= MAX_HARMONICS, 1),
     "omega_min": _gt0("nondimensional frequency", required=True),
     "omega_max": _gt0("nondimensional frequency", required=True),
     "sweep_step": _gt0("frequency step of naive sweeps", default=0.005),

@@ -17,10 +17,11 @@ from typing import Callable
 
 import numpy as np
 
-from . import __version__
+from ._version import __version__
 from .checks import check, count
 from .config import SECTIONS, load_config
 from .errors import InputError
+from .limits import MAX_TIME_SAMPLES
 from .hb.first_harmonic import PaperFirstHarmonic
 from .hb.mdof_residual import MDOFHarmonicBalance
 from .hb.ship_residual import ShipHarmonicBalance
@@ -31,8 +32,6 @@ from .postprocess.power import mdof_observables, ship_observables
 
 #: per-point arrays of a branch with no points (what an empty observables call returns)
 EMPTY_OBSERVABLES = ("amplitude", "peak", "E_k", "P_in", "P_a", "P_fluid", "balance")
-#: the largest time grid accepted from the API (samples per period)
-MAX_TIME_SAMPLES = 2 ** 20
 
 
 def build_model(config):

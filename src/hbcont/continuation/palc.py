@@ -238,6 +238,36 @@ def _solve_at(system, x0, lam, opts: ContinuationOptions):
                   NewtonOptions(xtol=opts.xtol, ftol=opts.ftol, max_iter=opts.end_max_iter))
 
 
+def _insert_fold(system, st, points, window, options):
+    """Locate the fold between the last stored point and the stepper's new one; insert it if in the window."""
+    lams, xs, ts, folds = points
+    fold = locate_fold(system, (xs[-1], lams[-1], ts[-1]), (st.x, st.lam, st.t), options)
+    st.counters["linearize"] += fold.evaluations
+    if window[0] <= fold.lam <= window[1]:
+        folds.append((len(xs), fold))
+        lams.append(fold.lam)
+        xs.append(fold.x)
+        ts.append(np.append(fold.null_vector, 0.0))
+
+
+def _end_at_edge(system, st, points, window, direction, options, lam_name):
+    """The step left the window: correct the last point onto the edge; (termination, message)."""
+    lams, xs, ts = points
+    lo, hi = window
+    edge = hi if st.lam > hi else lo
+    s = (edge - lams[-1]) / (st.lam - lams[-1])
+    guess = xs[-1] + s * (st.x - xs[-1])
+    end = _solve_at(system, guess, edge, options)
+    if end.converged:
+        lams.append(edge)
+        xs.append(end.x)
+        ts.append(st.t)
+    if edge == (hi if direction > 0 else lo):
+        return Termination.REACHED_END, f"reached the end of the window at {lam_name} = {edge:.10g}"
+    term = Termination.LEFT_WINDOW
+    return term, f"left the window at {lam_name} = {edge:.10g}, the side it started from; {term.advice}"
+
+
 def continue_branch(system, x0, lam0: float, lam_end: float, *, options: ContinuationOptions = ContinuationOptions(),
                     should_stop=None, window=None, tangent_hint=None, ds0=None, on_step=None,
                     lam_name: str = "lam", closed: bool = False) -> ContinuationResult:
@@ -283,32 +313,15 @@ def continue_branch(system, x0, lam0: float, lam_end: float, *, options: Continu
                    f"{term.advice}")
             break
         if options.detect_folds and np.sign(st.t[-1]) != np.sign(ts[-1][-1]) and st.t[-1] != 0:
-            fold = locate_fold(system, (xs[-1], lams[-1], ts[-1]), (st.x, st.lam, st.t), options)
-            st.counters["linearize"] += fold.evaluations
-            if lo <= fold.lam <= hi:
-                folds.append((len(xs), fold))
-                lams.append(fold.lam)
-                xs.append(fold.x)
-                ts.append(np.append(fold.null_vector, 0.0))
+            _insert_fold(system, st, (lams, xs, ts, folds), (lo, hi), options)
         if st.lam > hi or st.lam < lo:
-            edge = hi if st.lam > hi else lo
-            s = (edge - lams[-1]) / (st.lam - lams[-1])
-            guess = xs[-1] + s * (st.x - xs[-1])
-            end = _solve_at(system, guess, edge, options)
-            if end.converged:
-                lams.append(edge)
-                xs.append(end.x)
-                ts.append(st.t)
-            if edge == (hi if direction > 0 else lo):
-                term, msg = Termination.REACHED_END, f"reached the end of the window at {lam_name} = {edge:.10g}"
-            else:
-                term = Termination.LEFT_WINDOW
-                msg = f"left the window at {lam_name} = {edge:.10g}, the side it started from; {term.advice}"
+            term, msg = _end_at_edge(system, st, (lams, xs, ts), (lo, hi), direction, options, lam_name)
             break
         lams.append(st.lam)
         xs.append(st.x)
         ts.append(st.t)
-        if closed and st.counters["steps"] > options.closed_min_steps and st.norm(np.append(xs[0] - st.x, lams[0] - st.lam)) < st.ds:
+        if closed and st.counters["steps"] > options.closed_min_steps \
+                and st.norm(np.append(xs[0] - st.x, lams[0] - st.lam)) < st.ds:
             lams.append(lams[0])
             xs.append(xs[0])
             ts.append(ts[0])

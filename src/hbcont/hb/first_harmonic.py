@@ -19,7 +19,12 @@ from __future__ import annotations
 import numpy as np
 from scipy.special import gammaln
 
+from ..models.nonlinear import PowerLaw
 from ..models.ship import ShipModel
+from ..options import HBOptions
+from .aft import make_quadrature
+from .basis import HarmonicBasis
+from .ship_variational import ShipVariational
 
 I1 = np.array([[-1.0, 0.0], [0.0, 1.0]])
 I2 = np.array([[0.0, 1.0], [1.0, 0.0]])
@@ -229,16 +234,20 @@ class PaperFirstHarmonic:
         :class:`~hbcont.hb.ship_residual.ShipHarmonicBalance` at H = 1, whose variational
         system (and so Hill's method) applies unchanged.
         """
-        return self._general().variational_system(self.coefficients(X), Omega, m_max, mode_cutoff)
+        return self._general().system(self.coefficients(X), Omega, m_max, mode_cutoff)
 
     def variational_systems(self, Xs, Omegas, m_max: int | None = None, mode_cutoff: float | None = None) -> list:
         """:meth:`variational_system` of many orbits."""
         return [self.variational_system(X, w, m_max, mode_cutoff) for X, w in zip(Xs, Omegas)]
 
-    def _general(self):
+    def _general(self) -> ShipVariational:
+        """The variational builder of the multi-harmonic residual at H = 1 (default discretisation)."""
         if self._hb is None:
-            from .ship_residual import ShipHarmonicBalance
-            self._hb = ShipHarmonicBalance(self.model, self.harmonics)
+            opts = HBOptions()
+            basis = HarmonicBasis(1, opts.samples(1))
+            m = self.model
+            self._hb = ShipVariational(m, basis, make_quadrature(basis, PowerLaw(1.0, m.q), opts),
+                                       make_quadrature(basis, PowerLaw(2.0 * m.eta, m.p), opts))
         return self._hb
 
     def grazing(self, X, Omega) -> list:

@@ -27,7 +27,8 @@ from ..options import HBOptions
 from .aft import make_quadrature
 from .basis import HarmonicBasis
 from .signals import grazing_margin
-from .variational import PeriodicLinearSystem
+from .first_harmonic import PaperFirstHarmonic
+from .ship_variational import ShipVariational
 
 
 class ShipHarmonicBalance:
@@ -53,6 +54,7 @@ class ShipHarmonicBalance:
         self.n_unknowns = b.size
         self.spring = make_quadrature(b, PowerLaw(1.0, model.q), options)
         self.damper = make_quadrature(b, PowerLaw(2.0 * model.eta, model.p), options)
+        self._variational = ShipVariational(model, b, self.spring, self.damper)
         self._kk = b.k.astype(float)           # harmonic number per coefficient
         self._kh = np.arange(b.H + 1, dtype=float)
         self._gW2 = model.gamma * model.Wc ** 2
@@ -150,8 +152,6 @@ class ShipHarmonicBalance:
 
     def candidate_starts(self, Omega):
         """The linear start, then every first-harmonic solution lifted to H harmonics (a generator)."""
-        from .first_harmonic import PaperFirstHarmonic
-
         yield self.initial_guess(Omega)
         for X in PaperFirstHarmonic(self.model).all_solutions(Omega):
             x = np.zeros(self.n_unknowns)
@@ -160,67 +160,16 @@ class ShipHarmonicBalance:
 
     # ------------------------------------------------------------ stability
     def variational_system(self, x, Omega, m_max: int | None = None, mode_cutoff: float | None = None):
-        """Linearised equations of motion about the orbit x (for Hill / Floquet).
+        """Linearised equations of motion about the orbit x (for Hill / Floquet): :mod:`hbcont.hb.ship_variational`.
 
         ``mode_cutoff`` keeps only the hull modes with
-        ``Xi_n <= mode_cutoff * max((H + 1) Omega, 1)`` (and always heave and
-        pitch): modes far above every frequency of the orbit and of the isolator
-        respond quasi-statically, cannot change the stability and would make
-        the stability problem grow with the mode count.
-
-        State ``s = [Delta, q_0..q_{N-1}, Delta', q_0'..q_{N-1}']`` in time T.
-        The equipment row reads ``Delta'' + sum_n W_n q_n'' + f = 0`` and the
-        modal rows ``q_n'' + 2 xi_n Xi_n q_n' + Xi_n^2 q_n - gamma_n W_n f = gQ_n``,
-        so the mass matrix is ``[[1, W^T], [0, I]]``; the isolator force
-        linearises to ``k(t) dDelta + c(t) dDelta'`` with ``k = f_q'(Delta)``,
-        ``c = f_p'(Delta')`` (eq. 11).
+        ``Xi_n <= mode_cutoff * max((H + 1) Omega, 1)`` (and always heave and pitch).
         """
-        m = self.model
-        x = np.asarray(x, dtype=float)
-        m_max = 2 * self.harmonics if m_max is None else m_max
-        keep = np.ones(m.n_modes, dtype=bool)
-        if mode_cutoff is not None:
-            keep = m.Xi <= mode_cutoff * max((self.harmonics + 1) * Omega, 1.0)
-            keep[:2] = True
-        Xi, zx, Wc, gam = m.Xi[keep], m.two_zeta_Xi[keep], m.Wc[keep], m.gamma[keep]
-        nm = int(keep.sum())
-        nd = nm + 1
-        Minv = np.eye(nd)
-        Minv[0, 1:] = -Wc
-        K = np.diag(np.concatenate([[0.0], Xi ** 2]))
-        C = np.diag(np.concatenate([[0.0], zx]))
-        A0 = np.zeros((2 * nd, 2 * nd))
-        A0[:nd, nd:] = np.eye(nd)
-        A0[nd:, :nd] = -Minv @ K
-        A0[nd:, nd:] = -Minv @ C
-        fvec = np.concatenate([[1.0], -gam * Wc])
-        Bcol = np.zeros(2 * nd)
-        Bcol[nd:] = -Minv @ fvec
-        R_disp = np.zeros(2 * nd)
-        R_disp[0] = 1.0
-        R_vel = np.zeros(2 * nd)
-        R_vel[nd] = 1.0
-        hk = self.spring.derivative_harmonics(x, m_max)
-        hc = self.damper.derivative_harmonics(Omega * (self.basis.D @ x), m_max)
-        return PeriodicLinearSystem(A0, np.array([Bcol, Bcol]), np.array([R_disp, R_vel]), np.array([hk, hc]),
-                                    float(Omega), self._exact_coefficients(x, Omega))
+        return self._variational.system(x, Omega, m_max, mode_cutoff)
 
     def variational_systems(self, xs, Omegas, m_max: int | None = None, mode_cutoff: float | None = None) -> list:
         """:meth:`variational_system` of many orbits (one after the other: the kept modes depend on Omega)."""
         return [self.variational_system(x, w, m_max, mode_cutoff) for x, w in zip(xs, Omegas)]
-
-    def _exact_coefficients(self, x, Omega):
-        """theta -> (k(theta), c(theta)) = (f_q'(Delta), f_p'(Delta')) along the orbit, for bounded slopes."""
-        if not (self.spring.finite_slope and self.damper.finite_slope):
-            return None
-        b, spring, damper = self.basis, self.spring, self.damper
-        xd = np.column_stack([np.asarray(x, dtype=float), Omega * (b.D @ np.asarray(x, dtype=float))])
-
-        def exact(theta):
-            uv = b.synthesis(theta) @ xd
-            return np.stack([spring.pointwise_derivative(uv[..., 0]), damper.pointwise_derivative(uv[..., 1])],
-                            axis=-1)
-        return exact
 
     def grazing(self, x, Omega) -> list:
         """Descriptions of the non-smooth isolator laws (exponent < 1) whose signal grazes zero at x.

@@ -21,7 +21,7 @@ def time_average_batch(U: np.ndarray, V: np.ndarray) -> np.ndarray:
     return np.real(U[..., 0] * np.conj(V[..., 0])) + 0.5 * np.real(np.sum(U[..., 1:] * np.conj(V[..., 1:]), axis=-1))
 
 
-def peak_value(delta: np.ndarray, samples_per_harmonic: int = 64) -> float:
+def peak_value(delta: np.ndarray, samples_per_harmonic: int = 64, newton_steps: int = 4) -> float:
     """max_T |Delta(T)| from its harmonics (grid search refined by Newton)."""
     delta = np.asarray(delta, dtype=complex)
     H = delta.size - 1
@@ -34,7 +34,7 @@ def peak_value(delta: np.ndarray, samples_per_harmonic: int = 64) -> float:
     u = (E @ delta).real
     j = int(np.argmax(np.abs(u)))
     s = t[j]
-    for _ in range(4):  # Newton on du/dt = 0
+    for _ in range(newton_steps):  # Newton on du/dt = 0
         e = np.exp(1j * k * s)
         d1 = np.real(np.sum(1j * k * delta * e))
         d2 = np.real(np.sum(-(k ** 2) * delta * e))
@@ -45,7 +45,7 @@ def peak_value(delta: np.ndarray, samples_per_harmonic: int = 64) -> float:
     return max(val, float(abs(u[j])))
 
 
-def peak_values(delta: np.ndarray, samples_per_harmonic: int = 64) -> np.ndarray:
+def peak_values(delta: np.ndarray, samples_per_harmonic: int = 64, newton_steps: int = 4) -> np.ndarray:
     """max_T |u(T)| for many signals given by complex harmonics (npts, H+1)."""
     delta = np.asarray(delta, dtype=complex)
     npts, h1 = delta.shape
@@ -57,7 +57,7 @@ def peak_values(delta: np.ndarray, samples_per_harmonic: int = 64) -> np.ndarray
     j = np.argmax(np.abs(u), axis=0)
     s = t[j]
     best = np.abs(u[j, np.arange(npts)])
-    for _ in range(4):  # Newton on du/dt = 0, all points at once
+    for _ in range(newton_steps):  # Newton on du/dt = 0, all points at once
         e = np.exp(1j * np.outer(s, k))                                  # (npts, H+1)
         d1 = np.real(np.sum(1j * k * delta * e, axis=1))
         d2 = np.real(np.sum(-(k ** 2) * delta * e, axis=1))

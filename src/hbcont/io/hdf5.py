@@ -17,7 +17,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from .. import __version__
+from .._version import __version__
 from ..branch import POINT_ARRAYS, Branch, Table, validate_name
 from ..errors import FileFormatError, InputError
 from ..parametric.result import CaseResult, StudyResult

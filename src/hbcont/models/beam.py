@@ -27,6 +27,14 @@ import numpy as np
 from scipy.optimize import brentq
 
 
+#: Brent tolerances of the roots of cos x cosh x = 1 (machine precision)
+ROOT_XTOL = 1e-15
+ROOT_RTOL = 4 * np.finfo(float).eps
+#: below this |theta| the pitch-moment integral is taken from its Taylor series ...
+SERIES_BELOW = 1e-3
+#: ... i theta / 6 - i theta^3 / 240 + i theta^5 / 26880 (times e^{i theta/2}): (power, denominator)
+PITCH_SERIES = ((1, 6.0), (3, -240.0), (5, 26880.0))
+
 def free_free_roots(count: int) -> np.ndarray:
     """First ``count`` positive roots ``x`` of ``cos x cosh x = 1``.
 
@@ -42,8 +50,8 @@ def free_free_roots(count: int) -> np.ndarray:
             lambda x: np.cos(x) - 2.0 * np.exp(-x) / (1.0 + np.exp(-2.0 * x)),
             j * np.pi,
             (j + 1) * np.pi,
-            xtol=1e-15,
-            rtol=4 * np.finfo(float).eps,
+            xtol=ROOT_XTOL,
+            rtol=ROOT_RTOL,
         )
     return roots
 
@@ -172,11 +180,11 @@ class FreeFreeBeamModes:
 
 def _pitch_moment(theta: float) -> complex:
     """``int_0^1 (2u - 1) exp(i theta u) du``, series-safe near theta = 0."""
-    if abs(theta) < 1e-3:
+    if abs(theta) < SERIES_BELOW:
         # (2u-1) is odd about u = 1/2: the integral is i theta/6 + O(theta^2)
         # e^{i th u} = e^{i th/2} e^{i th (u - 1/2)}; int (2v) e^{i th v} dv on [-1/2, 1/2]
         t = theta
-        series = 1j * t / 6.0 - 1j * t ** 3 / 240.0 + 1j * t ** 5 / 26880.0
+        series = sum(1j * t ** power / denominator for power, denominator in PITCH_SERIES)
         return complex(np.exp(0.5j * t) * series)
     e = np.exp(1j * theta)
     # integrate by parts: int_0^1 (2u-1) e^{i th u} du

@@ -19,9 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-
-#: largest power-law exponent accepted (config keys p, q and MDOF power laws)
-MAX_EXPONENT = 10.0
+from ..limits import MAX_EXPONENT
 
 
 @dataclass(frozen=True)

@@ -34,6 +34,7 @@ import numpy as np
 
 from ..checks import check, integer, nonnegative, positive, real
 from ..errors import InputError
+from ..limits import MAX_ELASTIC_MODES, MAX_EXPONENT
 from .beam import FreeFreeBeamModes
 
 
@@ -57,8 +58,9 @@ class ShipParameters:
             positive(f"ship.{name}", getattr(self, name))
         nonnegative("ship.added_mass", self.added_mass)
         nonnegative("ship.fluid_damping", self.fluid_damping)
-        m = integer("ship.elastic_modes", self.elastic_modes, "use an integer from 0 (rigid ship) to 2000")
-        check("ship.elastic_modes", m, 0 <= m <= 2000, "use an integer from 0 (rigid ship) to 2000")
+        allowed = f"use an integer from 0 (rigid ship) to {MAX_ELASTIC_MODES}"
+        m = integer("ship.elastic_modes", self.elastic_modes, allowed)
+        check("ship.elastic_modes", m, 0 <= m <= MAX_ELASTIC_MODES, allowed)
 
 
 @dataclass(frozen=True)
@@ -90,8 +92,9 @@ class IsolatorParameters:
         positive("isolator.stiffness", self.stiffness)
         nonnegative("isolator.damping", self.damping)
         for name in ("p", "q"):
-            v = real(f"isolator.{name}", getattr(self, name), "use an exponent with 0 < value <= 10")
-            check(f"isolator.{name}", v, 0.0 < v <= 10.0, "use an exponent with 0 < value <= 10")
+            allowed = f"use an exponent with 0 < value <= {MAX_EXPONENT:g}"
+            v = real(f"isolator.{name}", getattr(self, name), allowed)
+            check(f"isolator.{name}", v, 0.0 < v <= MAX_EXPONENT, allowed)
 
 
 @dataclass(frozen=True)

@@ -37,22 +37,23 @@ def _case_names(keys, combos) -> list:
 
 
 def parse_study(source) -> StudySpec:
-    """Read and validate a study file (path) or dict; every case config is built and checked here."""
-    path = None
-    if isinstance(source, dict):
-        data, text, where = dict(source), "", "<dict>"
-    elif isinstance(source, (str, Path)):
-        path = Path(source)
-        if not path.is_file():
-            raise InputError("study", str(source), "no such file; give the path of a study TOML file")
-        text = path.read_text(encoding="utf-8")
-        try:
-            data = tomllib.loads(text)
-        except tomllib.TOMLDecodeError as exc:
-            raise InputError("study", str(path), f"TOML syntax error: {exc}") from None
-        where = str(path)
-    else:
-        raise InputError("study", type(source).__name__, "give a path to a study TOML file or a dict")
+    """Read and validate a study file (path) or dict; every case config is built and checked here.
+
+    Parameters
+    ----------
+    source : path or dict
+
+    Returns
+    -------
+    StudySpec
+
+    Raises
+    ------
+    InputError
+        A missing file, a TOML error, an unknown ``[study]`` key, a bad task, grid or case, or
+        a case whose config is invalid (one line naming the case and the key).
+    """
+    data, text, where, path = _read(source)
     spec = data.pop("study", None)
     if not isinstance(spec, dict):
         raise InputError("study", "missing", "a study file needs a [study] table (see docs/usage.md, studies)")
@@ -66,8 +67,40 @@ def parse_study(source) -> StudySpec:
     if not isinstance(stability, bool):
         raise InputError("study.stability", stability, "use true or false")
     base = _base_config(spec.get("base"), data, path)
-    grid = spec.get("grid", {})
-    named = spec.get("cases", {})
+    overrides = _case_overrides(spec.get("grid", {}), spec.get("cases", {}))
+    cases = {}
+    for name, values in overrides.items():
+        if not name or "/" in name or name.startswith("."):
+            raise InputError(f"study.cases.{name}", name, "use a case name without '/' that does not start with '.'")
+        cfg = base
+        for key, value in values.items():
+            try:
+                cfg = cfg.set_value(key, value)
+            except InputError as exc:
+                raise InputError(f"study case {name!r}: {exc.field}", exc.value, exc.allowed) from None
+        cases[name] = cfg
+    return StudySpec(cases, overrides, task, stability, text, where)
+
+
+def _read(source):
+    """(data, text, where, path) of a study given as a dict or a TOML file."""
+    if isinstance(source, dict):
+        return dict(source), "", "<dict>", None
+    if not isinstance(source, (str, Path)):
+        raise InputError("study", type(source).__name__, "give a path to a study TOML file or a dict")
+    path = Path(source)
+    if not path.is_file():
+        raise InputError("study", str(source), "no such file; give the path of a study TOML file")
+    text = path.read_text(encoding="utf-8")
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError("study", str(path), f"TOML syntax error: {exc}") from None
+    return data, text, str(path), path
+
+
+def _case_overrides(grid, named) -> dict:
+    """Case name -> {key: value}: every combination of the grid, then the named cases."""
     if not isinstance(grid, dict):
         raise InputError("study.grid", grid, 'use a table of "section.key" = [values]')
     if not isinstance(named, dict) or not all(isinstance(v, dict) for v in named.values()):
@@ -87,18 +120,7 @@ def parse_study(source) -> StudySpec:
         overrides[name] = dict(values)
     if not overrides:
         overrides["base"] = {}
-    cases = {}
-    for name, values in overrides.items():
-        if not name or "/" in name or name.startswith("."):
-            raise InputError(f"study.cases.{name}", name, "use a case name without '/' that does not start with '.'")
-        cfg = base
-        for key, value in values.items():
-            try:
-                cfg = cfg.set_value(key, value)
-            except InputError as exc:
-                raise InputError(f"study case {name!r}: {exc.field}", exc.value, exc.allowed) from None
-        cases[name] = cfg
-    return StudySpec(cases, overrides, task, stability, text, where)
+    return overrides
 
 
 def _base_config(base, inline: dict, path) -> Config:

@@ -15,6 +15,11 @@ import numpy as np
 from scipy.optimize import brentq
 
 GOLDEN = 0.5 * (3.0 - np.sqrt(5.0))
+#: Brent's method to machine precision, and its iteration budget
+BRENT_RTOL = 4.0 * np.finfo(float).eps
+BRENT_MAX_ITER = 200
+#: bisection steps of the fallback (a bracket of any width down to rounding)
+BISECTION_STEPS = 60
 
 
 def _refine(f, a, fa, b, fb):
@@ -24,9 +29,9 @@ def _refine(f, a, fa, b, fb):
     if fb == 0.0:
         return b
     try:
-        return brentq(f, a, b, xtol=1e-300, rtol=4.0 * np.finfo(float).eps, maxiter=200)
+        return brentq(f, a, b, xtol=np.finfo(float).tiny, rtol=BRENT_RTOL, maxiter=BRENT_MAX_ITER)
     except ValueError:  # f re-evaluated at an end has lost the sign change (rounding): bisect on the known signs
-        for _ in range(60):
+        for _ in range(BISECTION_STEPS):
             m = np.sqrt(a * b) if a > 0 and b > 0 else 0.5 * (a + b)
             if np.sign(f(m)) == np.sign(fa):
                 a = m

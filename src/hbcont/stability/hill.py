@@ -34,6 +34,11 @@ import numpy as np
 from ..hb.variational import PeriodicLinearSystem
 
 SAME_TOL = 1e-3      # relative tolerance for "exponents differ by i k Omega"
+#: weight of the spread that breaks ties between equally centred eigenvectors (sorting="symmetry")
+SPREAD_WEIGHT = 1e-3
+#: odd harmonics below this fraction of the largest coefficient count as zero (half-wave symmetry)
+SYMMETRY_TOL = 1e-12
+TINY = np.finfo(float).tiny
 OVERLAP_MIN = 0.9    # eigenvector overlap above which a shifted pair is a copy
 
 
@@ -154,7 +159,7 @@ def _centring(V, n, H):
     energy = np.sum(np.abs(V.reshape(2 * H + 1, n, -1)) ** 2, axis=1)
     total = np.sum(energy, axis=0)
     j = np.arange(-H, H + 1)
-    return np.abs(j @ energy) / total + 1e-3 * (np.abs(j) @ energy) / total
+    return np.abs(j @ energy) / total + SPREAD_WEIGHT * (np.abs(j) @ energy) / total
 
 
 def _has_shifted_pair(lam, Omega, tol=SAME_TOL):
@@ -211,7 +216,7 @@ def _pick_distinct(lam, V, n, H, Omega, score):
     return np.array(picked, dtype=int)
 
 
-def is_half_wave_symmetric(psys: PeriodicLinearSystem, tol: float = 1e-12) -> bool:
+def is_half_wave_symmetric(psys: PeriodicLinearSystem, tol: float = SYMMETRY_TOL) -> bool:
     """True when every periodic coefficient has even harmonics only (h_m = 0 for odd m).
 
     That is the case for an orbit with odd harmonics only under an odd force
@@ -219,7 +224,7 @@ def is_half_wave_symmetric(psys: PeriodicLinearSystem, tol: float = 1e-12) -> bo
     odd-harmonic subspaces, which hold copies of the same multipliers.
     """
     scale = np.max(np.abs(psys.h)) if psys.h.size else 0.0
-    return psys.h.shape[1] > 1 and np.max(np.abs(psys.h[:, 1::2]), initial=0.0) <= tol * max(scale, 1e-300)
+    return psys.h.shape[1] > 1 and np.max(np.abs(psys.h[:, 1::2]), initial=0.0) <= tol * max(scale, TINY)
 
 
 @lru_cache(maxsize=64)
@@ -305,7 +310,7 @@ def floquet_exponents_batch(systems, H: int, sorting: str = "imaginary") -> list
     M = hill_matrices_real(A0, B, R, h, Om, H)
     scale = np.max(np.abs(h), axis=(1, 2)) if h.size else np.zeros(len(systems))
     odd = np.max(np.abs(h[:, :, 1::2]), axis=(1, 2), initial=0.0)
-    symmetric = (h.shape[2] > 1) & (odd <= 1e-12 * np.maximum(scale, 1e-300)) & (H >= 1)
+    symmetric = (h.shape[2] > 1) & (odd <= SYMMETRY_TOL * np.maximum(scale, TINY)) & (H >= 1)
     out = [None] * len(systems)
     for flag in (True, False):
         sel = np.flatnonzero(symmetric == flag)

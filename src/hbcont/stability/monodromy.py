@@ -30,6 +30,8 @@ from ..hb.variational import PeriodicLinearSystem
 _C = np.array([0.5 - np.sqrt(3.0) / 6.0, 0.5 + np.sqrt(3.0) / 6.0])
 _A = np.array([[0.25, 0.25 - np.sqrt(3.0) / 6.0], [0.25 + np.sqrt(3.0) / 6.0, 0.25]])
 _B = np.array([0.5, 0.5])
+#: the classical Runge–Kutta weights are (1, 2, 2, 1) / RK4_DENOMINATOR
+RK4_DENOMINATOR = 6.0
 
 
 def mean_matrix(psys: PeriodicLinearSystem) -> np.ndarray:
@@ -81,7 +83,7 @@ def monodromy(psys: PeriodicLinearSystem, steps: int | None = None, phase_step: 
         M2 = A2 + 0.5 * h * (A2 @ M1)
         M3 = A2 + 0.5 * h * (A2 @ M2)
         M4 = A4 + h * (A4 @ M3)
-        P = I + (h / 6.0) * (M1 + 2.0 * M2 + 2.0 * M3 + M4)
+        P = I + (h / RK4_DENOMINATOR) * (M1 + 2.0 * M2 + 2.0 * M3 + M4)
         return _ordered_product(P)
     if method != "gauss":
         raise ValueError(f"method: {method!r} is not allowed; use 'rk4' or 'gauss'")

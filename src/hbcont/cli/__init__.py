@@ -1,0 +1,53 @@
+"""The ``hbcont`` command (design.md section 4.2).
+
+Exit status: 0 success, 2 bad input (one line on stderr, no traceback),
+1 numerical failure (what failed and where the partial result was saved),
+130 interrupted (SIGINT/SIGTERM; the partial result is saved first).
+"""
+from __future__ import annotations
+
+import sys
+
+from ..errors import InputError
+from .compute import cmd_compare, cmd_folds, cmd_ramp, cmd_run, cmd_sweep, cmd_timesim, cmd_trace
+from .files import cmd_info, cmd_plot, cmd_study
+from .parser import build_parser
+from .runtime import EXIT_FAILURE, EXIT_INPUT, EXIT_INTERRUPTED, EXIT_OK, Failure, Interrupted, StopFlag, UsageError
+
+
+COMMANDS = {"trace": cmd_trace, "compare": cmd_compare, "folds": cmd_folds, "timesim": cmd_timesim, "ramp": cmd_ramp,
+            "sweep": cmd_sweep, "study": cmd_study, "run": cmd_run, "info": cmd_info, "plot": cmd_plot}
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    stop = StopFlag()
+    try:
+        args = parser.parse_args(argv)
+        if not args.command:
+            raise UsageError(f"give a command: one of {', '.join(COMMANDS)} (see `hbcont --help`)")
+        if getattr(args, "name", None) is not None:
+            from ..branch import validate_name
+            validate_name(args.name)
+        stop.install()
+        import warnings
+        with warnings.catch_warnings():  # numerical trouble is reported through statuses, not numpy warnings
+            warnings.simplefilter("ignore", RuntimeWarning)
+            COMMANDS[args.command](args, stop)
+        return EXIT_OK
+    except (InputError, UsageError) as exc:
+        print(f"hbcont: error: {exc}", file=sys.stderr)
+        return EXIT_INPUT
+    except Failure as exc:
+        print(f"hbcont: numerical failure: {exc}", file=sys.stderr)
+        return EXIT_FAILURE
+    except Interrupted as exc:
+        print(f"hbcont: {exc}", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except KeyboardInterrupt:
+        print("hbcont: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except BrokenPipeError:  # e.g. `hbcont info FILE | head`
+        sys.stderr.close()
+        return EXIT_OK
+

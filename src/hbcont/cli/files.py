@@ -1,0 +1,111 @@
+"""The commands that read and write files: study, info, plot."""
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+from ..errors import InputError
+from .runtime import atomic_savefig, check_output, Failure, Interrupted, UsageError
+from .text import text_summary
+
+
+def cmd_study(args, stop):
+    from ..io.hdf5 import load_study, save_study
+    from ..parametric import StudyResult, parse_study, study
+    check_output(args.output)
+    spec = parse_study(args.study)
+    output = Path(args.output)
+    resume = None
+    if output.exists():
+        if not args.resume:
+            raise UsageError(f"-o {output}: exists; continue it with --resume, or choose another file")
+        resume = load_study(output)
+    saved = {"t": 0.0, "cases": dict(resume.cases) if resume else {}}
+
+    def on_case(case):  # save as cases finish (at most every 2 s), so that a kill loses little
+        saved["cases"][case.name] = case
+        if time.monotonic() - saved["t"] >= 2.0:
+            save_study(StudyResult({n: saved["cases"][n] for n in spec.cases if n in saved["cases"]}, spec.text),
+                       output)
+            saved["t"] = time.monotonic()
+
+    res = study(spec, workers=args.workers, should_stop=stop, resume=resume, on_case=on_case)
+    save_study(res, output)
+    n = len(spec.cases)
+    print(f"study {args.study}: {len(res.done)} of {n} cases done, {len(res.failed)} failed, "
+          f"{len(res.missing)} not run -> {output}")
+    for name in res.failed:
+        print(f"  {name}: failed: {res.cases[name].error}")
+    if res.interrupted:
+        raise Interrupted(f"study interrupted by signal {stop.signal}; {len(res.cases)} of {n} cases saved to "
+                           f"{output}; continue with: hbcont study {args.study} -o {output} --resume")
+    if res.failed:
+        raise Failure(f"{len(res.failed)} of {n} cases failed (listed above, kept with their partial branches "
+                       f"in {output}); the other cases are done")
+
+
+def cmd_info(args, stop):
+    from ..io.hdf5 import file_info, is_study_file, load_all, load_study
+    info = file_info(args.file)
+    branches = load_all(args.file)
+    data = {"file": args.file, **info, "branches": [b.summary() for b in branches.values()]}
+    study = load_study(args.file) if is_study_file(args.file) else None
+    if study is not None:
+        data["cases"] = [{"name": c.name, "status": c.status, "error": c.error, "overrides": c.overrides,
+                          "seconds": c.seconds, "branches": [b.summary() for b in c.branches]}
+                         for c in study.cases.values()]
+    if args.json:
+        print(json.dumps(data, indent=2, default=str))
+        return
+    print(f"{args.file}: hbcont {info.get('hbcont_version')} schema {info.get('schema_version')} "
+          f"created {info.get('created')}")
+    for s in data["branches"]:
+        print(text_summary(s, indent="  "))
+    for c in data.get("cases", []):
+        print(f"  case {c['name']}: {c['status']}" + (f" ({c['error']})" if c["error"] else "")
+              + f", {c['seconds']:.2f} s")
+        for s in c["branches"]:
+            print(text_summary(s, indent="    "))
+
+
+def cmd_plot(args, stop):
+    from ..io.hdf5 import load_all
+    from ..plotting import plot_branches
+    import matplotlib
+    matplotlib.use("Agg")
+    check_output(args.output, (".png", ".pdf", ".svg"))
+    branches = load_all(args.file)
+    if not branches:
+        branches = study_branches(args.file)
+    if not branches:
+        raise InputError("file", args.file, "holds no branches to plot")
+    if args.branch:
+        missing = [n for n in args.branch if n not in branches]
+        if missing:
+            raise InputError("--branch", missing[0], f"the file holds branches {list(branches)}")
+        branches = {n: branches[n] for n in args.branch}
+    try:
+        fig, _ = plot_branches(branches, args.quantity, db=args.db, title=Path(args.file).name)
+    except ValueError as exc:
+        raise InputError("--quantity", args.quantity, str(exc)) from None
+    atomic_savefig(fig, Path(args.output))
+    print(f"wrote {args.output}")
+
+
+def study_branches(path) -> dict:
+    """The branches of every case of a study file, labelled "<case> <branch>" (empty for other files)."""
+    import copy
+
+    from ..io.hdf5 import is_study_file, load_study
+    if not is_study_file(path):
+        return {}
+    out = {}
+    for case in load_study(path).cases.values():
+        for b in case.branches:
+            labelled = copy.copy(b)
+            labelled.name = f"{case.name} {b.name}"
+            out[labelled.name] = labelled
+    return out
+
+

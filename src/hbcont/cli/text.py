@@ -1,0 +1,45 @@
+"""Plain-text summaries of branches for the terminal (``hbcont info``, the lines after a run)."""
+from __future__ import annotations
+
+
+def one_line(b, output):
+    extra = ""
+    if len(b.folds):
+        extra += f", {len(b.folds)} folds"
+    if len(b.jumps):
+        extra += f", {len(b.jumps)} jumps"
+    return f"{b.kind} '{b.name}': {len(b)} points{extra}, {b.termination}; saved to {output}"
+
+
+def text_summary(s: dict, indent=""):
+    law = f"p = {s['p']}, q = {s['q']}, " if s.get("p") is not None else ""
+    lines = [f"{indent}branch '{s['name']}' ({s['kind']}): {s['points']} points, Omega "
+             f"{s['omega_range'][0]:.4g}..{s['omega_range'][1]:.4g}, H = {s.get('harmonics')}, "
+             f"{law}{s.get('termination')}" if s["points"] else
+             f"{indent}branch '{s['name']}' ({s['kind']}): empty"]
+    if s.get("max_amplitude"):
+        m = s["max_amplitude"]
+        lines.append(f"{indent}  max amplitude {m['amplitude']:.6g} at Omega = {m['omega']:.6g}")
+    if s.get("max_power_balance_error") is not None:
+        lines.append(f"{indent}  power balance closes to {s['max_power_balance_error']:.2e} (relative, worst point)")
+    for f in s.get("folds", []):
+        lines.append(f"{indent}  fold at Omega = {f['omega']:.10g}, amplitude {f['amplitude']:.6g}")
+    for a, b in s.get("jump_regions", []):
+        lines.append(f"{indent}  jump region (several solutions): Omega in [{a:.8g}, {b:.8g}]")
+    for j in s.get("jumps", []):
+        lines.append(f"{indent}  jump between Omega = {j['omega_before']:.6g} and {j['omega_after']:.6g}: "
+                     f"amplitude {j['amplitude_before']:.4g} -> {j['amplitude_after']:.4g} ({j['cause']})")
+    for bf in s.get("bifurcations", []):
+        if bf["kind"] != "fold":  # folds are listed above
+            lines.append(f"{indent}  {bf['kind']} at Omega = {bf['omega']:.10g}, amplitude {bf['amplitude']:.6g}")
+    if s.get("param"):
+        lines.append(f"{indent}  fold curve in {s['param']} over {s.get('param_range')}")
+    for c in s.get("cusps", []):
+        lines.append(f"{indent}  cusp at {s.get('param')} = {c['param_value']:.10g}, Omega = {c['omega']:.10g} "
+                     f"({c['status']})")
+    for seg in s.get("segments", []):
+        lines.append(f"{indent}  {'stable  ' if seg['stable'] else 'unstable'} Omega {seg['omega_start']:.8g} -> "
+                     f"{seg['omega_end']:.8g} ({seg['points']} points)")
+    return "\n".join(lines)
+
+

@@ -1,0 +1,83 @@
+"""The ship's variational system: the linearised equations of motion about a harmonic-balance orbit.
+
+Used by Hill's method and the monodromy (:mod:`hbcont.stability`).
+``mode_cutoff`` keeps only the hull modes with
+``Xi_n <= mode_cutoff * max((H + 1) Omega, 1)`` (and always heave and
+pitch): modes far above every frequency of the orbit and of the isolator
+respond quasi-statically, cannot change the stability and would make
+the stability problem grow with the mode count.
+
+State ``s = [Delta, q_0..q_{N-1}, Delta', q_0'..q_{N-1}']`` in time T.
+The equipment row reads ``Delta'' + sum_n W_n q_n'' + f = 0`` and the
+modal rows ``q_n'' + 2 xi_n Xi_n q_n' + Xi_n^2 q_n - gamma_n W_n f = gQ_n``,
+so the mass matrix is ``[[1, W^T], [0, I]]``; the isolator force
+linearises to ``k(t) dDelta + c(t) dDelta'`` with ``k = f_q'(Delta)``,
+``c = f_p'(Delta')`` (eq. 11).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .variational import PeriodicLinearSystem
+
+
+class ShipVariational:
+    """Builds :class:`PeriodicLinearSystem` of the ship for orbits of one discretisation.
+
+    Parameters
+    ----------
+    model : ShipModel
+    basis : HarmonicBasis
+        The basis of the orbits' coefficients (their H).
+    spring, damper : quadratures
+        Of the isolator's spring law on Delta and damper law on Delta' (:mod:`hbcont.hb.aft`).
+    """
+
+    def __init__(self, model, basis, spring, damper):
+        self.model, self.basis, self.spring, self.damper = model, basis, spring, damper
+        self.harmonics = basis.H
+
+    def system(self, x, Omega, m_max: int | None = None, mode_cutoff: float | None = None) -> PeriodicLinearSystem:
+        """The variational system about the orbit with coefficients x of Delta at Omega."""
+        m = self.model
+        x = np.asarray(x, dtype=float)
+        m_max = 2 * self.harmonics if m_max is None else m_max
+        keep = np.ones(m.n_modes, dtype=bool)
+        if mode_cutoff is not None:
+            keep = m.Xi <= mode_cutoff * max((self.harmonics + 1) * Omega, 1.0)
+            keep[:2] = True
+        Xi, zx, Wc, gam = m.Xi[keep], m.two_zeta_Xi[keep], m.Wc[keep], m.gamma[keep]
+        nm = int(keep.sum())
+        nd = nm + 1
+        Minv = np.eye(nd)
+        Minv[0, 1:] = -Wc
+        K = np.diag(np.concatenate([[0.0], Xi ** 2]))
+        C = np.diag(np.concatenate([[0.0], zx]))
+        A0 = np.zeros((2 * nd, 2 * nd))
+        A0[:nd, nd:] = np.eye(nd)
+        A0[nd:, :nd] = -Minv @ K
+        A0[nd:, nd:] = -Minv @ C
+        fvec = np.concatenate([[1.0], -gam * Wc])
+        Bcol = np.zeros(2 * nd)
+        Bcol[nd:] = -Minv @ fvec
+        R_disp = np.zeros(2 * nd)
+        R_disp[0] = 1.0
+        R_vel = np.zeros(2 * nd)
+        R_vel[nd] = 1.0
+        hk = self.spring.derivative_harmonics(x, m_max)
+        hc = self.damper.derivative_harmonics(Omega * (self.basis.D @ x), m_max)
+        return PeriodicLinearSystem(A0, np.array([Bcol, Bcol]), np.array([R_disp, R_vel]), np.array([hk, hc]),
+                                    float(Omega), self._exact_coefficients(x, Omega))
+
+    def _exact_coefficients(self, x, Omega):
+        """theta -> (k(theta), c(theta)) = (f_q'(Delta), f_p'(Delta')) along the orbit, for bounded slopes."""
+        if not (self.spring.finite_slope and self.damper.finite_slope):
+            return None
+        b, spring, damper = self.basis, self.spring, self.damper
+        xd = np.column_stack([np.asarray(x, dtype=float), Omega * (b.D @ np.asarray(x, dtype=float))])
+
+        def exact(theta):
+            uv = b.synthesis(theta) @ xd
+            return np.stack([spring.pointwise_derivative(uv[..., 0]), damper.pointwise_derivative(uv[..., 1])],
+                            axis=-1)
+        return exact

@@ -1,0 +1,221 @@
+"""A generic MDOF model's equations of motion in first-order form.
+
+For ``M y'' + C y' + K y + sum_e c_e f_e(c_e^T y or c_e^T y') = Re(F e^{i theta})``
+(physical time t, Omega the forcing frequency itself) the state is
+``s = [y, y']`` (size 2 ndof) and
+
+    y'' = M^-1 (Re(F e^{i theta}) - C y' - K y - sum_e c_e f_e(u_e)),
+    u_e = c_e^T y (``on="displacement"``) or c_e^T y' (``on="velocity"``).
+
+The analysed coordinates are the distinct element directions
+(:meth:`hbcont.models.mdof.MDOFModel.coordinates`), the unknowns of
+:class:`hbcont.hb.mdof_residual.MDOFHarmonicBalance`.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..hb.basis import HarmonicBasis
+from ..models.mdof import MDOFModel
+from .ship_ode import ShipODE
+from .signals import time_mean, periodic_peak
+
+
+def _element_force(law, u):
+    """``law.force(u)`` with the limit value at exact zeros where the law gives nan.
+
+    :class:`hbcont.models.nonlinear.PowerLaw` evaluates ``u |u|^(e-1)`` as
+    ``0 * inf`` at u = 0 for e < 1; there the force is the mean of the
+    one-sided limits (0 for an odd law).
+    """
+    if np.all(u != 0.0):
+        return law.force(u)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        f = np.asarray(law.force(u), dtype=float)
+    bad = ~np.isfinite(f)
+    if np.any(bad):
+        tiny = np.array([np.finfo(float).tiny, -np.finfo(float).tiny])
+        f = np.where(bad, np.mean(law.force(tiny)), f)
+    return f
+
+
+@dataclass(frozen=True, eq=False)
+class MDOFODE:
+    """Vector field and Jacobian of a generic MDOF model (see the module docstring).
+
+    Parameters
+    ----------
+    model : MDOFModel
+        ``M``, ``C``, ``K``, the nonlinear ``elements`` and the complex
+        forcing amplitude ``force`` (physical units, forcing frequency Omega).
+
+    Notes
+    -----
+    States may be ``(size,)`` or ``(size, k)``.  The loop over the nonlinear
+    elements (their laws are independent objects) is the only Python loop of
+    the vector field; the linear part is one matrix product per term.
+    """
+
+    model: MDOFModel
+    n_dof: int = field(init=False)
+    size: int = field(init=False)
+    has_jacobian: bool = field(init=False)
+    _Minv: np.ndarray = field(init=False, repr=False)
+    _MK: np.ndarray = field(init=False, repr=False)
+    _MC: np.ndarray = field(init=False, repr=False)
+    _Dd: np.ndarray = field(init=False, repr=False)
+    _Dv: np.ndarray = field(init=False, repr=False)
+    _Bd: np.ndarray = field(init=False, repr=False)
+    _Bv: np.ndarray = field(init=False, repr=False)
+    _laws_d: tuple = field(init=False, repr=False)
+    _laws_v: tuple = field(init=False, repr=False)
+    _coords: np.ndarray = field(init=False, repr=False)
+
+    def __post_init__(self):
+        md = self.model
+        n = md.ndof
+        Minv = np.linalg.inv(md.M)
+        disp = [e for e in md.elements if e.on == "displacement"]
+        vel = [e for e in md.elements if e.on == "velocity"]
+        Dd = np.array([e.direction for e in disp], dtype=float).reshape(len(disp), n)
+        Dv = np.array([e.direction for e in vel], dtype=float).reshape(len(vel), n)
+        values = {
+            "n_dof": n, "size": 2 * n,
+            "has_jacobian": all(e.law.bounded_slope for e in md.elements),
+            "_Minv": Minv, "_MK": Minv @ md.K, "_MC": Minv @ md.C, "_Dd": Dd, "_Dv": Dv,
+            "_Bd": Minv @ Dd.T, "_Bv": Minv @ Dv.T,
+            "_laws_d": tuple(e.law for e in disp), "_laws_v": tuple(e.law for e in vel),
+            "_coords": md.coordinates()[0],
+        }
+        for name, val in values.items():
+            if isinstance(val, np.ndarray):
+                val.setflags(write=False)
+            object.__setattr__(self, name, val)
+
+    # ------------------------------------------------------------ forcing
+    @property
+    def n_load(self) -> int:
+        return self.n_dof
+
+    def forcing(self, Omega: float) -> np.ndarray:
+        """Complex force amplitude F (does not depend on Omega), shape (ndof,)."""
+        return self.model.force
+
+    load = staticmethod(ShipODE.load)
+
+    # ------------------------------------------------------------ vector field
+    @staticmethod
+    def _forces(laws, U):
+        out = np.empty_like(U)
+        for i, law in enumerate(laws):
+            out[i] = _element_force(law, U[i])
+        return out
+
+    def element_forces(self, S):
+        """Forces of the displacement and velocity elements at states (size, k): two (e, k) arrays."""
+        n = self.n_dof
+        S = np.asarray(S).reshape(self.size, -1)
+        return self._forces(self._laws_d, self._Dd @ S[:n]), self._forces(self._laws_v, self._Dv @ S[n:])
+
+    def rhs(self, s, load):
+        """Time derivative of the state ``[y, y']``; ``load`` is the force Re(F e^{i theta}) (ndof,)."""
+        n = self.n_dof
+        S = s.reshape(self.size, -1)
+        y, v = S[:n], S[n:]
+        acc = (self._Minv @ np.reshape(load, (n, 1))) - self._MK @ y - self._MC @ v
+        if self._laws_d:
+            acc -= self._Bd @ self._forces(self._laws_d, self._Dd @ y)
+        if self._laws_v:
+            acc -= self._Bv @ self._forces(self._laws_v, self._Dv @ v)
+        out = np.empty_like(S)
+        out[:n] = v
+        out[n:] = acc
+        return out.reshape(s.shape)
+
+    def jacobian(self, s) -> np.ndarray:
+        """d(ds/dT)/ds at one state, (size, size); finite when :attr:`has_jacobian`."""
+        n = self.n_dof
+        s = np.asarray(s, dtype=float).reshape(self.size)
+        J = np.zeros((self.size, self.size))
+        J[:n, n:] = np.eye(n)
+        J[n:, :n] = -self._MK
+        J[n:, n:] = -self._MC
+        for laws, D, B, sl in ((self._laws_d, self._Dd, self._Bd, slice(0, n)),
+                               (self._laws_v, self._Dv, self._Bv, slice(n, 2 * n))):
+            if laws:
+                u = D @ s[sl]
+                slope = np.array([float(law.derivative(np.atleast_1d(ui))[0]) for law, ui in zip(laws, u)])
+                J[n:, sl] -= (B * slope) @ D
+        return J
+
+    @property
+    def kinks(self) -> np.ndarray:
+        """Rows g with ``g @ s`` = the argument of a non-smooth element law, (k, size).
+
+        An element is non-smooth unless its law says ``smooth`` (polynomial laws:
+        :class:`~hbcont.models.nonlinear.Cubic`, odd-integer power laws).
+        """
+        n = self.n_dof
+        rows = []
+        for e in self.model.elements:
+            if e.law.smooth:
+                continue
+            g = np.zeros(self.size)
+            sl = slice(0, n) if e.on == "displacement" else slice(n, 2 * n)
+            g[sl] = e.direction
+            if not any(np.array_equal(g, r) for r in rows):
+                rows.append(g)
+        return np.array(rows, dtype=float).reshape(len(rows), self.size)
+
+    # ------------------------------------------------------------ outputs
+    @property
+    def n_outputs(self) -> int:
+        """Number of distinct element coordinates m."""
+        return int(self._coords.shape[0])
+
+    def output(self, S) -> np.ndarray:
+        """Element coordinates u = Cd y from states (size, k), shape (m, k)."""
+        return self._coords @ np.asarray(S)[:self.n_dof]
+
+    def observables(self, T, S, Omega: float, coefficients: np.ndarray) -> dict:
+        """Amplitude, peak and power flow over one period of N equidistant samples.
+
+        ``amplitude`` and ``peak`` refer to the first element coordinate (as
+        in :class:`hbcont.api.MDOFSystem`); ``P_in = <Re(F e^{i Omega t}) . y'>``,
+        ``P_a = <sum_e f_e(u_e) c_e^T y'>``, ``P_fluid = <y'^T C y'>``,
+        ``balance = (P_in - P_a - P_fluid) / |P_in|`` (physical power units).
+        """
+        n = self.n_dof
+        S = np.asarray(S, dtype=float)
+        v = S[n:]
+        loads = self.load(self.forcing(Omega)[:, None], Omega * np.asarray(T)[None, :])
+        P_in = time_mean(np.sum(loads * v, axis=0))
+        Fd, Fv = self.element_forces(S)
+        # displacement elements (springs) have zero mean power over a period; only the velocity ones absorb
+        P_a = time_mean(np.sum(Fv * (self._Dv @ v), axis=0))
+        P_fluid = time_mean(np.sum(v * (self.model.C @ v), axis=0))
+        c = np.atleast_2d(coefficients)
+        scale = max(abs(P_in), np.finfo(float).tiny)
+        return {
+            "amplitude": float(np.hypot(c[0, 1], c[0, 2])),
+            "peak": periodic_peak(self.output(S)[0]),
+            "P_in": P_in,
+            "P_a": P_a,
+            "P_fluid": P_fluid,
+            "balance": (P_in - P_a - P_fluid) / scale,
+        }
+
+    # ------------------------------------------------------------ harmonic start
+    def state_from_harmonics(self, y: np.ndarray, Omega: float, theta: float = 0.0) -> np.ndarray:
+        """State at phase theta from complex DOF harmonics y_k, shape (H+1, ndof)."""
+        y = np.asarray(y, dtype=complex)
+        k = np.arange(y.shape[0])
+        e = np.exp(1j * k * theta)[:, None]
+        return np.concatenate([np.real(np.sum(y * e, axis=0)),
+                               np.real(np.sum(1j * k[:, None] * Omega * y * e, axis=0))])
+
+    def state_from_hb(self, residual, x, Omega: float) -> np.ndarray:
+        """The t = 0 state of the solution x of an :class:`MDOFHarmonicBalance` residual."""
+        return self.state_from_harmonics(residual.linear_response(x, Omega), Omega)
