@@ -34,13 +34,13 @@ import _common  # noqa: F401  (first: sets OPENBLAS_NUM_THREADS=1 before numpy i
 from _common import REPO, base_parser, emit, loadavg, machine, timed, timing_block
 
 import contextlib
+import sys
 import statistics
 import time
 
 import numpy as np
 
 import hbcont
-import hbcont.api as api
 
 PAPER = REPO / "studies" / "paper" / "paper.toml"
 OMEGA = (0.05, 3.0)
@@ -219,9 +219,14 @@ def bench_c(repeats: int, traces_b: dict, full: bool, stab_points: int) -> list:
 # ------------------------------------------------------------------ (d)
 @contextlib.contextmanager
 def counting_systems():
-    """Count residual and linearize calls of every system hbcont.api builds inside the block."""
+    """Count residual and linearize calls of every system hbcont builds inside the block.
+
+    ``build_system`` is replaced in every hbcont module that holds it (``hbcont.api`` before
+    the architecture change of issue 12, ``hbcont.problem`` and the ``hbcont.analyses`` drivers
+    after it), so the count works with ``run_all.py --rev`` on either layout.
+    """
     counts = {"residual": 0, "linearize": 0}
-    orig = api.build_system
+    orig = hbcont.build_system
 
     def build(*a, **k):
         s = orig(*a, **k)
@@ -238,11 +243,15 @@ def counting_systems():
         s.residual, s.linearize = residual, linearize
         return s
 
-    api.build_system = build
+    holders = [m for name, m in list(sys.modules.items())
+               if name.startswith("hbcont") and getattr(m, "build_system", None) is orig]
+    for m in holders:
+        m.build_system = build
     try:
         yield counts
     finally:
-        api.build_system = orig
+        for m in holders:
+            m.build_system = orig
 
 
 def jump_report(sweep_branch, folds_omega) -> dict:

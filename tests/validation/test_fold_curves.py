@@ -80,6 +80,7 @@ def test_fold_frequency_on_curve_equals_one_parameter_fold_to_1e8(damping_curve)
     c = 0.1
     cfg = hbcont.load_config(DUFFING)
     b = hbcont.trace(cfg.set_value("duffing.damping", c), harmonics=1, stability=False)
+    assert len(b.folds) == 2, "c = 0.1 lies below the cusp: two folds"
     fs = FoldCurveSystem(lambda mu: hbcont.build_system(cfg.set_value("duffing.damping", mu)),
                          np.ones(3), log=True)
     pv = damping_curve.arrays["param_value"]

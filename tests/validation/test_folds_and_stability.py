@@ -72,6 +72,7 @@ def test_duffing_middle_branch_unstable(H):
 def test_duffing_hill_multiplier_is_one_at_folds():
     """At a fold of the truncated problem a Floquet multiplier equals +1 (Hill at s = 0 is the HB Jacobian)."""
     b = hbcont.trace(DUFFING, harmonics=3)
+    assert len(b.folds) == 2, "the Duffing curve at H = 3 has its two folds"
     for i in b.folds.index:
         mu = b.multipliers[i]
         assert np.min(np.abs(mu - 1.0)) < 1e-6

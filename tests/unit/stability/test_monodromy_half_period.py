@@ -7,7 +7,7 @@ from hbcont.stability.hill import is_half_wave_symmetric
 from hbcont.stability.monodromy import monodromy, monodromy_multipliers
 from hbcont.hb.variational import PeriodicLinearSystem
 
-PAPER = Path(__file__).resolve().parents[2] / "studies" / "paper" / "paper.toml"
+PAPER = Path(__file__).resolve().parents[3] / "studies" / "paper" / "paper.toml"
 
 
 def oscillator_pair(even_only: bool, Omega=0.8):
