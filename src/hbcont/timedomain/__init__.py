@@ -18,7 +18,8 @@ from ..errors import RampStatus, SteadyStateStatus
 from ..options import RampOptions, SteadyStateOptions
 from .equations import MDOFODE, ShipODE, as_ode, fourier_coefficients, periodic_peak
 from .integrate import Integration, frequency_field, integrate, ivp_settings
-from .ramp import RampResult, RampSchedule, detect_jumps, ramp
+from .ramp import RampResult, RampSchedule, ramp
+from .ramp_jumps import detect_jumps
 from .steady_state import SteadyStateResult, state_from_hb, steady_state
 
 __all__ = [
