@@ -14,7 +14,7 @@ from .errors import FileFormatError, Termination
 
 #: per-point arrays of a branch, in storage order (all optional but omega/coefficients)
 POINT_ARRAYS = ("amplitude", "peak", "E_k", "P_in", "P_a", "P_fluid", "balance",
-                "stable", "multipliers", "newton_iterations", "param_value")
+                "stable", "multipliers", "newton_iterations", "param_value", "subharmonic_amplitude")
 
 
 def validate_name(name) -> str:

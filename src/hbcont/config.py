@@ -16,7 +16,7 @@ from typing import Any, Callable
 
 from .checks import integer, real
 from .errors import InputError
-from .limits import MAX_ELASTIC_MODES, MAX_EXPONENT, MAX_HARMONICS
+from .limits import MAX_ELASTIC_MODES, MAX_EXPONENT, MAX_HARMONICS, MAX_PERIOD
 
 # --------------------------------------------------------------- validators
 
@@ -94,6 +94,8 @@ TWO_DOF_KEYS = {
 }
 ANALYSIS_KEYS = {
     "harmonics": Key(int, f"use an integer from 1 to {MAX_HARMONICS}", lambda v: 1 <= v <= MAX_HARMONICS, 1),
+    "period": Key(int, f"use an integer n from 1 to {MAX_PERIOD} (orbits of period n 2 pi / Omega)",
+                  lambda v: 1 <= v <= MAX_PERIOD, 1),
     "omega_min": _gt0("nondimensional frequency", required=True),
     "omega_max": _gt0("nondimensional frequency", required=True),
     "sweep_step": _gt0("frequency step of naive sweeps", default=0.005),
@@ -202,6 +204,10 @@ def parse_config(data: dict, *, text: str = "", source: str = "<dict>") -> Confi
     if a["omega_min"] >= a["omega_max"]:
         raise InputError("analysis.omega_min", a["omega_min"],
                          f"must be below analysis.omega_max = {a['omega_max']}")
+    if a["harmonics"] < a["period"]:
+        raise InputError("analysis.harmonics", a["harmonics"],
+                         f"a period-{a['period']} orbit needs harmonics >= period = {a['period']} (harmonics count "
+                         f"multiples of Omega / {a['period']})")
     if model != "ship" and a["method"] == "paper":
         raise InputError("analysis.method", "paper", "the paper's closed form exists for the ship model only")
     if model == "ship":

@@ -6,5 +6,7 @@ MAX_HARMONICS = 100
 MAX_ELASTIC_MODES = 2000
 #: the largest power-law exponent (isolator p, q; MDOF power laws)
 MAX_EXPONENT = 10.0
+#: the largest n of period-n orbits
+MAX_PERIOD = 12
 #: the largest AFT time grid (samples per period)
 MAX_TIME_SAMPLES = 2 ** 20

@@ -100,16 +100,18 @@ def build_system(config, *, method: str | None = None, time_samples: int | None 
     opts = _hb_options(options, time_samples, quadrature)
     model = build_model(cfg)
     H = cfg.analysis["harmonics"]
+    n = cfg.analysis["period"]
     method = method or cfg.analysis["method"]
     if method not in ("hbm", "paper"):
         raise InputError("method", method, 'use "hbm" or "paper"')
     if cfg.model == "ship":
         if method == "paper":
-            if H != 1:
-                raise InputError("analysis.method", "paper", "the paper's closed form has harmonics = 1 only")
+            if H != 1 or n != 1:
+                raise InputError("analysis.method", "paper", "the paper's closed form has harmonics = 1 and period = 1 "
+                                 "only")
             return System(PaperFirstHarmonic(model), ship_observables, _ship_attrs)
-        return System(ShipHarmonicBalance(model, H, options=opts), ship_observables, _ship_attrs)
-    return System(MDOFHarmonicBalance(model, H, options=opts), mdof_observables, _mdof_attrs)
+        return System(ShipHarmonicBalance(model, H, options=opts, period=n), ship_observables, _ship_attrs)
+    return System(MDOFHarmonicBalance(model, H, options=opts, period=n), mdof_observables, _mdof_attrs)
 
 
 def _hb_options(options, time_samples, quadrature) -> HBOptions:
@@ -171,6 +173,11 @@ class System:
     def n_unknowns(self) -> int:
         return self.res.n_unknowns
 
+    @property
+    def period(self) -> int:
+        """n of period-n orbits (1: the forcing period)."""
+        return self.res.period
+
     def residual(self, x, lam):
         return self.res.residual(x, lam)
 
@@ -227,7 +234,7 @@ class System:
 
     def attrs(self) -> dict:
         """Branch attributes describing the model: harmonics, exponents, scales, hbcont version."""
-        out = {"harmonics": self.harmonics}
+        out = {"harmonics": self.harmonics, "period": self.period}
         out.update(self.describe(self.model))
         out["hbcont_version"] = __version__
         return out

@@ -28,11 +28,11 @@ def cmd_trace(args, stop):
         raise UsageError("trace needs CONFIG and -o OUT.h5, or --resume FILE (see `hbcont trace --help`)")
     check_output(args.output)
     api.load_config(args.config)  # validate before anything else
-    b = run_branch(lambda st: api.trace(args.config, harmonics=args.harmonics, omega_min=args.omega_min,
-                                         omega_max=args.omega_max, stability=not args.no_stability,
-                                         name=args.name, direction=args.direction, isolas=args.isolas,
-                                         should_stop=st),
-                    args.output, stop, "trace")
+    b = run_branch(lambda st: api.trace(args.config, harmonics=args.harmonics, period=args.period,
+                                        omega_min=args.omega_min, omega_max=args.omega_max,
+                                        stability=not args.no_stability, name=args.name, direction=args.direction,
+                                        isolas=args.isolas, should_stop=st),
+                   args.output, stop, "trace")
     print(one_line(b, args.output))
 
 
@@ -85,9 +85,9 @@ def cmd_compare(args, stop):
     check_output(args.output)
     if args.figure:
         check_output(args.figure, (".png", ".pdf", ".svg"))
-    branches = api.compare(args.config, step=args.step, harmonics=args.harmonics, omega_min=args.omega_min,
-                           omega_max=args.omega_max, name=args.name or "continuation", raise_on_failure=False,
-                           should_stop=stop)
+    branches = api.compare(args.config, step=args.step, harmonics=args.harmonics, period=args.period,
+                           omega_min=args.omega_min, omega_max=args.omega_max, name=args.name or "continuation",
+                           raise_on_failure=False, should_stop=stop)
     save(list(branches.values()), args.output, append=True)
     cont = branches["continuation"]
     print(f"compare: continuation {len(cont)} points, {len(cont.folds)} folds; saved to {args.output}")
@@ -113,7 +113,7 @@ def cmd_compare(args, stop):
 def cmd_sweep(args, stop):
     check_output(args.output)
     b = run_branch(lambda st: api.sweep(args.config, args.direction, args.step, name=args.name,
-                                         harmonics=args.harmonics, omega_min=args.omega_min,
+                                         harmonics=args.harmonics, period=args.period, omega_min=args.omega_min,
                                          omega_max=args.omega_max, should_stop=st), args.output, stop, "sweep")
     print(one_line(b, args.output))
 

@@ -53,6 +53,8 @@ def _common(sp, out_required=True):
         sp.add_argument("config", nargs="?", help="TOML config file")
     sp.add_argument("-o", "--output", required=out_required, help="output HDF5 file")
     sp.add_argument("--harmonics", type=_harmonics, help="number of harmonics H")
+    sp.add_argument("--period", type=_positive_int,
+                    help="period-N orbits (N forcing periods; H counts harmonics of Omega/N)")
     sp.add_argument("--omega-min", type=_positive_float, help="lowest Omega")
     sp.add_argument("--omega-max", type=_positive_float, help="highest Omega")
     sp.add_argument("--name", help="branch name in the file")

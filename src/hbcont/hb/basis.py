@@ -20,6 +20,22 @@ from ..errors import InputError
 from ..options import HBOptions
 
 
+def check_period(period, harmonics: int) -> int:
+    """n of period-n orbits: an integer >= 1 with n <= H (the forcing harmonic n must be resolved).
+
+    Raises
+    ------
+    InputError
+    """
+    if isinstance(period, bool) or not isinstance(period, (int, np.integer)) or period < 1:
+        raise InputError("analysis.period", period, "use an integer n >= 1 (orbits of period n 2 pi / Omega)")
+    if harmonics < period:
+        raise InputError("analysis.harmonics", harmonics,
+                         f"a period-{period} orbit needs harmonics >= period = {period} (harmonics count "
+                         f"multiples of Omega / {period})")
+    return int(period)
+
+
 @dataclass(frozen=True)
 class HarmonicBasis:
     """Index maps, synthesis/analysis matrices and the derivative operator.

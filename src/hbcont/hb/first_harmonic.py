@@ -50,6 +50,7 @@ class PaperFirstHarmonic:
 
     n_unknowns = 2
     harmonics = 1
+    period = 1
 
     def __init__(self, model: ShipModel):
         self.model = model

@@ -55,16 +55,19 @@ class CondensedReceptance:
     basis : HarmonicBasis
     Cd : (m, ndof) array
         The distinct element directions (:meth:`MDOFModel.coordinates`).
+    period : int
+        n of period-n orbits: harmonic k is the frequency k Omega / n, the force acts at k = n.
     """
 
     #: one DOF: up to this H the receptances are computed harmonic by harmonic in Python complex
     #: arithmetic, which is cheaper than numpy calls on arrays of H + 1 numbers
     SCALAR_LOOP_MAX_H = 4
 
-    def __init__(self, model: MDOFModel, basis: HarmonicBasis, Cd: np.ndarray):
+    def __init__(self, model: MDOFModel, basis: HarmonicBasis, Cd: np.ndarray, period: int = 1):
         b = basis
         self.model = model
         self.harmonics = b.H
+        self.period = period
         self.Cd = Cd
         self.m = Cd.shape[0]
         self.nb = b.size
@@ -77,7 +80,7 @@ class CondensedReceptance:
         sign = np.zeros(b.size)
         sign[1::2] = 1.0
         sign[2::2] = -1.0
-        self._kh = np.arange(b.H + 1, dtype=float)
+        self._kh = np.arange(b.H + 1, dtype=float) / period
         self._scalar = model.ndof == 1
         if self._scalar:
             self._mck = (float(model.M[0, 0]), float(model.C[0, 0]), float(model.K[0, 0]))
@@ -129,13 +132,14 @@ class CondensedReceptance:
             dG = Cd @ dH @ Cd.T
         e = np.zeros(self.n_unknowns)
         de = np.zeros(self.n_unknowns)
-        if self.harmonics >= 1:
+        n = self.period
+        if self.harmonics >= n:
             with np.errstate(invalid="ignore"):
-                uf = Cd @ (Hk[1] @ md.force)
-                duf = Cd @ (dH[1] @ md.force)
+                uf = Cd @ (Hk[n] @ md.force)
+                duf = Cd @ (dH[n] @ md.force)
             idx = np.arange(self.m) * self.nb
-            e[idx + 1], e[idx + 2] = uf.real, -uf.imag
-            de[idx + 1], de[idx + 2] = duf.real, -duf.imag
+            e[idx + 2 * n - 1], e[idx + 2 * n] = uf.real, -uf.imag
+            de[idx + 2 * n - 1], de[idx + 2 * n] = duf.real, -duf.imag
         self._cache = (G, dG, e, de, Hk)
         self._cache_omega = Omega
         return self._cache
@@ -161,6 +165,7 @@ class CondensedReceptance:
             if self.harmonics <= self.SCALAR_LOOP_MAX_H:
                 g_parts, dg_parts = [], []
                 for k in range(self.harmonics + 1):
+                    k = k / self.period                      # harmonic k is k Omega / n
                     w = k * Omega
                     z = complex(k0 - m0 * w * w, c0 * w)
                     dz = complex(-2.0 * m0 * k * w, c0 * k)
@@ -183,10 +188,11 @@ class CondensedReceptance:
                 finite = bool(np.isfinite(V).all())
             e = np.zeros(nb)
             de = np.zeros(nb)
-            if self.harmonics >= 1:
-                g1, dg1 = complex(V[0, 2], V[0, 3]), complex(V[1, 2], V[1, 3])
+            n = self.period
+            if self.harmonics >= n:
+                g1, dg1 = complex(V[0, 2 * n], V[0, 2 * n + 1]), complex(V[1, 2 * n], V[1, 2 * n + 1])
                 uf, duf = g1 * self._fc, dg1 * self._fc
-                e[1], e[2], de[1], de[2] = uf.real, -uf.imag, duf.real, -duf.imag
+                e[2 * n - 1], e[2 * n], de[2 * n - 1], de[2 * n] = uf.real, -uf.imag, duf.real, -duf.imag
         else:
             G, dG, e, de, _ = self.at(Omega)
             V = np.stack((G[:, 0, 0], dG[:, 0, 0])).view(float)

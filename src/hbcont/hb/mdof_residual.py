@@ -22,7 +22,7 @@ from ..models.mdof import MDOFModel
 from ..options import HBOptions
 from ..solvers.scan import scan_roots
 from .aft import make_quadrature
-from .basis import HarmonicBasis
+from .basis import HarmonicBasis, check_period
 from .mdof_linear import CondensedReceptance, apply_harmonic
 from .signals import grazing_margin
 from .variational import PeriodicLinearSystem
@@ -38,11 +38,15 @@ class MDOFHarmonicBalance:
         H >= 1.
     options : HBOptions
         Sample grid, quadratures, amplitude scan of the fresh starts, grazing diagnostic.
+    period : int
+        n >= 1: orbits of period n 2 pi / Omega in harmonics of Omega / n (the force acts at
+        harmonic n; H >= n).
     """
 
-    def __init__(self, model: MDOFModel, harmonics: int, *, options: HBOptions = HBOptions()):
+    def __init__(self, model: MDOFModel, harmonics: int, *, options: HBOptions = HBOptions(), period: int = 1):
         self.model = model
         self.harmonics = int(harmonics)
+        self.period = check_period(period, self.harmonics)
         self.options = options
         self.basis = b = HarmonicBasis(self.harmonics, options.samples(self.harmonics))
         self.Cd, groups = model.coordinates()
@@ -56,7 +60,7 @@ class MDOFHarmonicBalance:
         self._single = self.m == 1 and sum(len(d) + len(v) for d, v in self._elements) == 1
         self._has_velocity = any(len(v) for _, v in self._elements)
         self._I = np.eye(self.n_unknowns)
-        self.linear = CondensedReceptance(model, b, self.Cd)
+        self.linear = CondensedReceptance(model, b, self.Cd, self.period)
         self._var = self._variational_constants()
         self.nfev = 0
 
@@ -74,6 +78,7 @@ class MDOFHarmonicBalance:
         """Element-force coefficients F (m (2H+1)), block-diagonal dF/dx, dF/dOmega."""
         b = self.basis
         nb = self.nb
+        wb = Omega / self.period                    # the velocity of x is (Omega / n) D x
         x = np.asarray(x, dtype=float)
         if self._single:
             disp, vel = self._elements[0]
@@ -81,10 +86,10 @@ class MDOFHarmonicBalance:
                 F, J = disp[0].evaluate(x, jacobian)
                 return F, J, (np.zeros(nb) if jacobian else None)
             Dx = b.D @ x
-            F, Jq = vel[0].evaluate(Omega * Dx, jacobian)
+            F, Jq = vel[0].evaluate(wb * Dx, jacobian)
             if not jacobian:
                 return F, None, None
-            return F, Omega * (Jq @ b.D), Jq @ Dx
+            return F, wb * (Jq @ b.D), Jq @ Dx / self.period
         xs = x.reshape(self.m, nb)
         F = np.zeros((self.m, nb))
         J = np.zeros((self.n_unknowns, self.n_unknowns)) if jacobian else None
@@ -99,11 +104,11 @@ class MDOFHarmonicBalance:
                 if jacobian:
                     J[sl, sl] += Jq
             for q in vel:
-                f, Jq = q.evaluate(Omega * Dx, jacobian)
+                f, Jq = q.evaluate(wb * Dx, jacobian)
                 F[j] += f
                 if jacobian:
-                    J[sl, sl] += Omega * (Jq @ b.D)
-                    dF[j] += Jq @ Dx
+                    J[sl, sl] += wb * (Jq @ b.D)
+                    dF[j] += Jq @ Dx / self.period
         return F.ravel(), J, (dF.ravel() if jacobian else None)
 
     # ------------------------------------------------------------ protocol
@@ -159,34 +164,35 @@ class MDOFHarmonicBalance:
         if self.m != 1 or self.harmonics < 1:
             return
         G, _, e, _, _ = self._linear(Omega)
-        uf = complex(e[1], -e[2])
+        n = self.period
+        uf = complex(e[2 * n - 1], -e[2 * n])
         if uf == 0:
             return
         per_decade, decades = self.options.scan_per_decade, self.options.scan_decades
         amps = abs(uf) * np.logspace(-decades / 3, 2 * decades / 3, int(per_decade * decades) + 1)
-        g1 = G[1, 0, 0]
+        g1 = G[n, 0, 0]
         b = self.basis
 
         def responses(A):
             """U(A) for an array of amplitudes: the force of x = A cos(theta), all at once where possible."""
             A = np.atleast_1d(np.asarray(A, dtype=float))
             X = np.zeros((self.nb, A.size))
-            X[1] = A
+            X[2 * n - 1] = A
             F = np.zeros((self.nb, A.size))
             disp, vel = self._elements[0]
             for q in disp:
                 F += q.evaluate_columns(X)
             for q in vel:
-                F += q.evaluate_columns(Omega * (b.D @ X))
+                F += q.evaluate_columns(Omega / n * (b.D @ X))
             with np.errstate(divide="ignore", invalid="ignore"):
-                N = (F[1] - 1j * F[2]) / A
+                N = (F[2 * n - 1] - 1j * F[2 * n]) / A
                 return uf / (1.0 + g1 * N)
 
         values = np.abs(responses(amps)) - amps
         for A in scan_roots(lambda A: float(abs(responses(A)[0]) - A), amps, values):
             U = responses(A)[0]
             x = np.zeros(self.n_unknowns)
-            x[1], x[2] = U.real, -U.imag
+            x[2 * n - 1], x[2 * n] = U.real, -U.imag
             yield x
 
     # ------------------------------------------------------------ stability
@@ -218,6 +224,7 @@ class MDOFHarmonicBalance:
         the model is a state (reduce the model first to shrink the stability problem).
         """
         b = self.basis
+        wb = Omega / self.period
         m_max = 2 * self.harmonics if m_max is None else m_max
         A0, B, R, which = self._var
         xs = np.asarray(x, dtype=float).reshape(self.m, self.nb)
@@ -227,12 +234,13 @@ class MDOFHarmonicBalance:
             if kind == "d":
                 hs.append(disp[i].derivative_harmonics(xs[j], m_max))
             else:
-                hs.append(vel[i].derivative_harmonics(Omega * (b.D @ xs[j]), m_max))
-        return PeriodicLinearSystem(A0, B, R, np.array(hs).reshape(-1, m_max + 1), float(Omega),
-                                    self._exact_coefficients(xs, Omega))
+                hs.append(vel[i].derivative_harmonics(wb * (b.D @ xs[j]), m_max))
+        return PeriodicLinearSystem(A0, B, R, np.array(hs).reshape(-1, m_max + 1), float(wb),
+                                    self._exact_coefficients(xs, wb))
 
     def _exact_coefficients(self, xs, Omega):
-        """theta -> f'(u_j(theta)) per variational term along the orbit (None if a slope is unbounded)."""
+        """theta -> f'(u_j(theta)) per variational term along the orbit (None if a slope is unbounded);
+        ``Omega`` is the base frequency of the coefficients."""
         _, _, _, which = self._var
         quads = [self._elements[j][0 if kind == "d" else 1][i] for j, kind, i in which]
         if not all(q.finite_slope for q in quads):
@@ -251,7 +259,7 @@ class MDOFHarmonicBalance:
         b = self.basis
         m_max = 2 * self.harmonics if m_max is None else m_max
         A0, B, R, which = self._var
-        Om = np.asarray(Omegas, dtype=float)
+        Om = np.asarray(Omegas, dtype=float) / self.period            # base frequencies
         X = np.asarray(xs, dtype=float).reshape(len(Om), self.m, self.nb)
         hs = []
         for j, kind, i in which:
@@ -273,7 +281,8 @@ class MDOFHarmonicBalance:
         xs = np.asarray(x, dtype=float).reshape(self.m, self.nb)
         out = []
         for j, (disp, vel) in enumerate(self._elements):
-            for kind, quads, signal in (("displacement", disp, xs[j]), ("velocity", vel, Omega * (b.D @ xs[j]))):
+            velocity = Omega / self.period * (b.D @ xs[j])
+            for kind, quads, signal in (("displacement", disp, xs[j]), ("velocity", vel, velocity)):
                 for q in quads:
                     if not q.finite_slope:
                         e = q.law.exponent
@@ -293,12 +302,12 @@ class MDOFHarmonicBalance:
         return U, Fc
 
     def linear_response(self, x, Omega):
-        """Complex harmonics of every DOF, (H+1, ndof)."""
+        """Complex harmonics of every DOF, (H+1, ndof) (harmonic k at k Omega / n)."""
         _, _, _, _, Hk = self._linear(Omega)
         _, Fc = self.to_harmonics(x, Omega)
         load = -(self.Cd.T @ Fc).T                                   # (H+1, n)
-        if self.harmonics >= 1:
-            load[1] += self.model.force
+        if self.harmonics >= self.period:
+            load[self.period] += self.model.force
         return np.einsum("kij,kj->ki", Hk, load)
 
     def coefficients(self, x):

@@ -27,6 +27,7 @@ from ..options import HBOptions
 from .aft import make_quadrature
 from .basis import HarmonicBasis
 from .signals import grazing_margin
+from .basis import check_period
 from .first_harmonic import PaperFirstHarmonic
 from .ship_variational import ShipVariational
 
@@ -43,20 +44,25 @@ class ShipHarmonicBalance:
         The sample grid (``time_samples``: it brackets the zero crossings and
         carries the uniform AFT), the quadrature and its nodes, the grazing
         diagnostic.
+    period : int
+        n >= 1: orbits of period n 2 pi / Omega, expanded in harmonics of the base
+        frequency Omega / n (the wave forces harmonic n; H >= n).  Coefficient k is the
+        harmonic k Omega / n; with n = 1 the base is Omega itself.
     """
 
-    def __init__(self, model: ShipModel, harmonics: int, *, options: HBOptions = HBOptions()):
+    def __init__(self, model: ShipModel, harmonics: int, *, options: HBOptions = HBOptions(), period: int = 1):
         self.model = model
         self.harmonics = int(harmonics)
+        self.period = check_period(period, self.harmonics)
         self.options = options
         self.basis = HarmonicBasis(self.harmonics, options.samples(self.harmonics))
         b = self.basis
         self.n_unknowns = b.size
         self.spring = make_quadrature(b, PowerLaw(1.0, model.q), options)
         self.damper = make_quadrature(b, PowerLaw(2.0 * model.eta, model.p), options)
-        self._variational = ShipVariational(model, b, self.spring, self.damper)
-        self._kk = b.k.astype(float)           # harmonic number per coefficient
-        self._kh = np.arange(b.H + 1, dtype=float)
+        self._variational = ShipVariational(model, b, self.spring, self.damper, self.period)
+        self._kk = b.k.astype(float) / self.period          # frequency / Omega per coefficient
+        self._kh = np.arange(b.H + 1, dtype=float) / self.period
         self._gW2 = model.gamma * model.Wc ** 2
         self._cache_omega = None
         self.nfev = 0
@@ -77,14 +83,15 @@ class ShipHarmonicBalance:
         dD = -2.0 * kh * w * G - w * w * kh * dG             # d/dOmega
         gQ = m.wave_force(Omega)
         dgQ = m.wave_force_derivative(Omega)
-        ww = np.sum(m.Wc * Hn[1] * gQ)
-        dww = np.sum(m.Wc * (dH[1] * gQ + Hn[1] * dgQ))
+        n = self.period                                     # the wave acts at harmonic n of Omega / n
+        ww = np.sum(m.Wc * Hn[n] * gQ)
+        dww = np.sum(m.Wc * (dH[n] * gQ + Hn[n] * dgQ))
         e = np.zeros(self.n_unknowns)
         de = np.zeros(self.n_unknowns)
         e1 = Omega ** 2 * ww
         de1 = 2.0 * Omega * ww + Omega ** 2 * dww
-        e[1], e[2] = e1.real, -e1.imag
-        de[1], de[2] = de1.real, -de1.imag
+        e[2 * n - 1], e[2 * n] = e1.real, -e1.imag
+        de[2 * n - 1], de[2 * n] = de1.real, -de1.imag
         s = -(self._kk * Omega) ** 2
         ds = -2.0 * self._kk ** 2 * Omega
         self._cache = (s, ds, D, dD, e, de)
@@ -108,16 +115,17 @@ class ShipHarmonicBalance:
 
     # ------------------------------------------------------------ nonlinear part
     def force(self, x, Omega, jacobian: bool = True):
-        """Coefficients of the isolator force, dF/dx and dF/dOmega."""
-        v = Omega * (self.basis.D @ x)
+        """Coefficients of the isolator force, dF/dx and dF/dOmega (the velocity is (Omega / n) D x)."""
+        wb = Omega / self.period
+        v = wb * (self.basis.D @ x)
         Fq, Jq = self.spring.evaluate(x, jacobian)
         Fp, Jp = self.damper.evaluate(v, jacobian)
         F = Fq + Fp
         if not jacobian:
             return F, None, None
         Dx = self.basis.D @ x
-        J = Jq + Omega * (Jp @ self.basis.D)
-        dF = Jp @ Dx
+        J = Jq + wb * (Jp @ self.basis.D)
+        dF = Jp @ Dx / self.period
         return F, J, dF
 
     # ------------------------------------------------------------ protocol
@@ -142,20 +150,26 @@ class ShipHarmonicBalance:
         return r, J, dr
 
     def initial_guess(self, Omega):
-        """Linear response with the isolator replaced by unit stiffness and damping 2 eta."""
+        """Linear response with the isolator replaced by unit stiffness and damping 2 eta (at harmonic n)."""
         s, _, D, _, e, _ = self._linear(Omega)
+        n = self.period
         x = np.zeros(self.n_unknowns)
-        Z = -Omega ** 2 + D[1] * (1.0 + 2j * self.model.eta * Omega)
-        d1 = complex(e[1], -e[2]) / Z
-        x[1], x[2] = d1.real, -d1.imag
+        Z = -Omega ** 2 + D[n] * (1.0 + 2j * self.model.eta * Omega)
+        d1 = complex(e[2 * n - 1], -e[2 * n]) / Z
+        x[2 * n - 1], x[2 * n] = d1.real, -d1.imag
         return x
 
     def candidate_starts(self, Omega):
-        """The linear start, then every first-harmonic solution lifted to H harmonics (a generator)."""
+        """The linear start, then every first-harmonic solution lifted to H harmonics (a generator).
+
+        For period n the first-harmonic solutions sit at harmonic n (they are period-1 orbits,
+        from which Newton can reach a period-n one only where the two branches meet).
+        """
+        n = self.period
         yield self.initial_guess(Omega)
         for X in PaperFirstHarmonic(self.model).all_solutions(Omega):
             x = np.zeros(self.n_unknowns)
-            x[1], x[2] = X[0], -X[1]
+            x[2 * n - 1], x[2 * n] = X[0], -X[1]
             yield x
 
     # ------------------------------------------------------------ stability
@@ -180,7 +194,7 @@ class ShipHarmonicBalance:
         out = []
         threshold = self.options.grazing_threshold
         for name, e, signal in (("spring (q = %g)", self.model.q, x), ("damper (p = %g)", self.model.p,
-                                                                        Omega * (self.basis.D @ x))):
+                                                                        Omega / self.period * (self.basis.D @ x))):
             if e < 1.0:
                 m = grazing_margin(self.basis, signal, self.options.grazing_samples)
                 if m < threshold:
@@ -198,7 +212,7 @@ class ShipHarmonicBalance:
     def linear_response(self, x, Omega):
         """Complex harmonics of the hull's modal coordinates, (H+1, n_modes) (the model's receptances)."""
         _, force = self.to_harmonics(x, Omega)
-        return self.model.modal_response(Omega, force)
+        return self.model.modal_response(Omega, force, self.period)
 
     def coefficients(self, x):
         return np.asarray(x, dtype=float)

@@ -31,20 +31,25 @@ class ShipVariational:
         The basis of the orbits' coefficients (their H).
     spring, damper : quadratures
         Of the isolator's spring law on Delta and damper law on Delta' (:mod:`hbcont.hb.aft`).
+    period : int
+        n of period-n orbits: the coefficients are harmonics of Omega / n, and so is the
+        returned system (its period is n 2 pi / Omega).
     """
 
-    def __init__(self, model, basis, spring, damper):
+    def __init__(self, model, basis, spring, damper, period: int = 1):
         self.model, self.basis, self.spring, self.damper = model, basis, spring, damper
         self.harmonics = basis.H
+        self.period = period
 
     def system(self, x, Omega, m_max: int | None = None, mode_cutoff: float | None = None) -> PeriodicLinearSystem:
         """The variational system about the orbit with coefficients x of Delta at Omega."""
         m = self.model
         x = np.asarray(x, dtype=float)
+        wb = Omega / self.period
         m_max = 2 * self.harmonics if m_max is None else m_max
         keep = np.ones(m.n_modes, dtype=bool)
         if mode_cutoff is not None:
-            keep = m.Xi <= mode_cutoff * max((self.harmonics + 1) * Omega, 1.0)
+            keep = m.Xi <= mode_cutoff * max((self.harmonics + 1) * wb, 1.0)
             keep[:2] = True
         Xi, zx, Wc, gam = m.Xi[keep], m.two_zeta_Xi[keep], m.Wc[keep], m.gamma[keep]
         nm = int(keep.sum())
@@ -65,12 +70,13 @@ class ShipVariational:
         R_vel = np.zeros(2 * nd)
         R_vel[nd] = 1.0
         hk = self.spring.derivative_harmonics(x, m_max)
-        hc = self.damper.derivative_harmonics(Omega * (self.basis.D @ x), m_max)
+        hc = self.damper.derivative_harmonics(wb * (self.basis.D @ x), m_max)
         return PeriodicLinearSystem(A0, np.array([Bcol, Bcol]), np.array([R_disp, R_vel]), np.array([hk, hc]),
-                                    float(Omega), self._exact_coefficients(x, Omega))
+                                    float(wb), self._exact_coefficients(x, wb))
 
     def _exact_coefficients(self, x, Omega):
-        """theta -> (k(theta), c(theta)) = (f_q'(Delta), f_p'(Delta')) along the orbit, for bounded slopes."""
+        """theta -> (k(theta), c(theta)) = (f_q'(Delta), f_p'(Delta')) along the orbit, for bounded slopes
+        (``Omega``: the base frequency of the coefficients)."""
         if not (self.spring.finite_slope and self.damper.finite_slope):
             return None
         b, spring, damper = self.basis, self.spring, self.damper

@@ -223,19 +223,19 @@ class ShipModel:
         """d gQ_n / d Omega."""
         return self.wave_shape * complex(-2.0 * self.wave_c2 * Omega, self.wave_c1)
 
-    def modal_response(self, Omega: float, isolator_force: np.ndarray) -> np.ndarray:
-        """Complex modal amplitudes q_n,k for harmonics k = 0..H.
+    def modal_response(self, Omega: float, isolator_force: np.ndarray, period: int = 1) -> np.ndarray:
+        """Complex modal amplitudes q_n,k for harmonics k = 0..H of Omega / period.
 
         ``isolator_force`` holds the complex harmonics F_k of the
-        nondimensional isolator force (k = 0..H); only k = 1 carries the wave:
-        ``q_nk = H_n(k Omega) (gamma_n W_n F_k + delta_k1 gQ_n)``.
+        nondimensional isolator force (k = 0..H); only k = period carries the wave:
+        ``q_nk = H_n(k Omega / period) (gamma_n W_n F_k + delta_k,period gQ_n(Omega))`` (eq. 10b).
         Returns shape (H+1, n_modes).
         """
         F = np.asarray(isolator_force, dtype=complex)
-        kw = np.arange(F.size) * Omega
+        kw = np.arange(F.size) * Omega / period
         load = (self.gamma * self.Wc)[None, :] * F[:, None]
-        if F.size > 1:
-            load[1] += self.wave_force(Omega)
+        if F.size > period:
+            load[period] += self.wave_force(Omega)
         return self.receptance(kw) * load
 
     def hull_displacement(self, x_over_L, modal: np.ndarray) -> np.ndarray:

@@ -75,30 +75,37 @@ def input_power_density(model: ShipModel, Omega: float, modal: np.ndarray, x_ove
     return 0.5 * np.real(f * np.conj(1j * Omega * w1))
 
 
-def ship_power_flow_batch(model: ShipModel, Omega: np.ndarray, delta: np.ndarray, force: np.ndarray) -> dict:
+def ship_power_flow_batch(model: ShipModel, Omega: np.ndarray, delta: np.ndarray, force: np.ndarray,
+                          period: int = 1) -> dict:
     """:func:`ship_power_flow` for many solutions at once (arrays over points).
 
-    ``Omega`` (npts,), ``delta`` and ``force`` (npts, H+1) complex.
+    ``Omega`` (npts,), ``delta`` and ``force`` (npts, H+1) complex: harmonics k of
+    Omega / period (the wave acts at k = period; time averages over the orbit's period).
+    ``amplitude`` and ``E_k`` are those of the component at the forcing frequency Omega.
     """
+    n = period
     W = np.asarray(Omega, dtype=float)
     delta = np.asarray(delta, dtype=complex)
     force = np.asarray(force, dtype=complex)
     k = np.arange(delta.shape[1])
-    w = W[:, None] * k                                                     # (npts, H+1)
+    w = W[:, None] * k / n                                                 # (npts, H+1)
     Hn = model.receptance(w)                                               # (npts, H+1, n)
     load = (model.gamma * model.Wc)[None, None, :] * force[:, :, None]
     gQ = model.wave_shape[None, :] * (model.wave_c0 - model.wave_c2 * W ** 2 + 1j * model.wave_c1 * W)[:, None]
-    if delta.shape[1] > 1:
-        load[:, 1, :] += gQ
+    if delta.shape[1] > n:
+        load[:, n, :] += gQ
     modal = Hn * load
     P_a = time_average_batch(force, 1j * w * delta)
-    P_in = 0.5 * np.real(np.sum(gQ / model.gamma * np.conj(1j * W[:, None] * modal[:, 1, :]), axis=1))
+    P_in = 0.5 * np.real(np.sum(gQ / model.gamma * np.conj(1j * W[:, None] * modal[:, n, :]), axis=1))
     diss = model.two_zeta_Xi / model.gamma
     P_fluid = 0.5 * np.sum(diss * w[:, :, None] ** 2 * np.abs(modal) ** 2, axis=(1, 2))
     scale = np.maximum(np.abs(P_in), np.finfo(float).tiny)
-    Z1 = force[:, 1] / W ** 2
-    return {"amplitude": np.abs(delta[:, 1]), "E_k": 0.5 * W ** 2 * np.abs(Z1) ** 2, "P_in": P_in, "P_a": P_a,
-            "P_fluid": P_fluid, "balance": (P_in - P_a - P_fluid) / scale}
+    Z1 = force[:, n] / W ** 2
+    out = {"amplitude": np.abs(delta[:, n]), "E_k": 0.5 * W ** 2 * np.abs(Z1) ** 2, "P_in": P_in, "P_a": P_a,
+           "P_fluid": P_fluid, "balance": (P_in - P_a - P_fluid) / scale}
+    if n > 1:
+        out["subharmonic_amplitude"] = np.abs(delta[:, 1])
+    return out
 
 
 def ship_observables(residual, lams, X) -> dict:
@@ -121,7 +128,7 @@ def ship_observables(residual, lams, X) -> dict:
     pairs = [residual.to_harmonics(x, w) for x, w in zip(X, lams)]
     delta = np.array([d for d, _ in pairs]).reshape(lams.size, -1)
     force = np.array([f for _, f in pairs]).reshape(lams.size, -1)
-    out = ship_power_flow_batch(residual.model, lams, delta, force)
+    out = ship_power_flow_batch(residual.model, lams, delta, force, residual.period)
     out["peak"] = peak_values(delta)
     return out
 
@@ -150,31 +157,37 @@ def mdof_observables(residual, lams, X) -> dict:
     Xc = X.reshape(lams.size, m, nb)
     U = np.concatenate([Xc[..., :1].astype(complex), Xc[..., 1::2] - 1j * Xc[..., 2::2]], axis=-1)
     Fc = np.concatenate([F[..., :1].astype(complex), F[..., 1::2] - 1j * F[..., 2::2]], axis=-1)
+    n = residual.period
     k = np.arange(residual.harmonics + 1)
-    w = lams[:, None] * k                                                  # (npts, H+1)
+    w = lams[:, None] * k / n                                              # (npts, H+1)
     Hk = residual.receptance(w.ravel()).reshape(lams.size, k.size, md.ndof, md.ndof)
     load = -np.einsum("jn,pjk->pkn", residual.Cd, Fc)                          # (npts, H+1, n)
-    if residual.harmonics >= 1:
-        load[:, 1, :] += md.force
+    if residual.harmonics >= n:
+        load[:, n, :] += md.force
     y = np.einsum("pkij,pkj->pki", Hk, load)
     v = 1j * w[:, :, None] * y
-    P_in = 0.5 * np.real(np.sum(md.force * np.conj(v[:, 1, :]), axis=1)) if residual.harmonics else np.zeros(lams.size)
+    P_in = 0.5 * np.real(np.sum(md.force * np.conj(v[:, n, :]), axis=1)) if residual.harmonics else np.zeros(lams.size)
     P_a = np.sum(time_average_batch(Fc, 1j * w[:, None, :] * U), axis=1)
     P_lin = 0.5 * np.real(np.einsum("pki,ij,pkj->p", np.conj(v), md.C, v))
     scale = np.maximum(np.abs(P_in), np.finfo(float).tiny)
-    return {"amplitude": np.abs(U[:, 0, 1]) if residual.harmonics else np.abs(U[:, 0, 0]),
-            "peak": peak_values(U[:, 0, :]), "P_in": P_in, "P_a": P_a, "P_fluid": P_lin,
-            "balance": (P_in - P_a - P_lin) / scale}
+    out = {"amplitude": np.abs(U[:, 0, n]) if residual.harmonics else np.abs(U[:, 0, 0]),
+           "peak": peak_values(U[:, 0, :]), "P_in": P_in, "P_a": P_a, "P_fluid": P_lin,
+           "balance": (P_in - P_a - P_lin) / scale}
+    if n > 1:
+        out["subharmonic_amplitude"] = np.abs(U[:, 0, 1])
+    return out
+
 
 def mdof_power_flow(residual, x, Omega) -> dict:
     """<P_in> = <f . y'>, absorbed by the nonlinear elements <P_a>, by C <P_fluid>, balance, at one point."""
     md = residual.model
+    n = residual.period
     y = residual.linear_response(x, Omega)
     k = np.arange(y.shape[0])
-    v = 1j * (k * Omega)[:, None] * y
-    P_in = 0.5 * float(np.real(np.sum(md.force * np.conj(v[1])))) if y.shape[0] > 1 else 0.0
+    v = 1j * (k * Omega / n)[:, None] * y
+    P_in = 0.5 * float(np.real(np.sum(md.force * np.conj(v[n])))) if y.shape[0] > n else 0.0
     U, Fc = residual.to_harmonics(x, Omega)
-    P_a = sum(time_average(Fc[j], 1j * k * Omega * U[j]) for j in range(residual.m))
+    P_a = sum(time_average(Fc[j], 1j * k * Omega / n * U[j]) for j in range(residual.m))
     P_lin = 0.5 * float(np.real(np.einsum("ki,ij,kj->", np.conj(v), md.C, v)))
     scale = max(abs(P_in), np.finfo(float).tiny)
     return {"P_in": P_in, "P_a": P_a, "P_fluid": P_lin, "balance": (P_in - P_a - P_lin) / scale}

@@ -2,7 +2,8 @@
 
 A harmonic-balance solution x at frequency Omega is an approximation of a
 periodic orbit of the time-domain equations s' = F(s, T)
-(:mod:`hbcont.timedomain.equations`; period P = 2 pi / Omega).  Shooting
+(:mod:`hbcont.timedomain.equations`; period P = n 2 pi / Omega, n = 1 unless the
+residual is a period-n one).  Shooting
 refines it to the exact orbit: with the period map Phi_P (the flow over one
 period from T = 0), Newton on
 
@@ -90,7 +91,8 @@ class ShootingResult:
     status : ShootingStatus
     message : str
     omega, period : float
-        Forcing frequency Omega and P = 2 pi / Omega.
+        Forcing frequency Omega and the orbit's period P = n 2 pi / Omega (n = the residual's
+        ``period``: 1 for period-1 orbits).
     initial_state : (n,) array
         State of the exact orbit at T = 0 (the last Newton iterate).
     hb_state : (n,) array
@@ -294,7 +296,7 @@ def shooting(system_or_model, x_hb, Omega: float, *, options: ShootingOptions = 
         check("initial_state", s.shape, s.shape == (ode.size,), f"use a state vector of length {ode.size}")
     variational = _use_variational(ode, options)
     method = "variational" if variational else "finite-difference"
-    flow = PeriodMap(ode, Omega, options, variational)
+    flow = PeriodMap(ode, Omega, options, variational, residual.period)
     status, s, M, residuals, extra = _newton(flow, s, options)
     c_hb = np.asarray(residual.coefficients(x), dtype=float).ravel()
     coeffs = np.full(c_hb.shape, np.nan)
@@ -311,7 +313,7 @@ def shooting(system_or_model, x_hb, Omega: float, *, options: ShootingOptions = 
     s_scale = max(float(np.max(np.abs(s))), TINY)
     return ShootingResult(
         status=status, message=_message(status, Omega, residuals, len(residuals), method, options, extra),
-        omega=Omega, period=2.0 * np.pi / Omega, initial_state=s, hb_state=s_hb, coefficients=coeffs,
+        omega=Omega, period=flow.P, initial_state=s, hb_state=s_hb, coefficients=coeffs,
         hb_coefficients=c_hb, hb_error=err, hb_error_relative=err / scale,
         state_error=float(np.max(np.abs(s - s_hb))) / s_scale, monodromy=M, multipliers=mu,
         monodromy_method=method, iterations=len(residuals), residuals=np.array(residuals), nfev=flow.nfev,

@@ -54,9 +54,9 @@ def _augmented_field(ode, fun):
 class PeriodMap:
     """The period map of one ODE at one Omega, with the monodromy by variational equations or copies."""
 
-    def __init__(self, ode, Omega, options: ShootingOptions, variational: bool):
+    def __init__(self, ode, Omega, options: ShootingOptions, variational: bool, period: int = 1):
         self.ode, self.n, self.options = ode, ode.size, options
-        self.P = 2.0 * np.pi / Omega
+        self.P = period * 2.0 * np.pi / Omega          # the orbit's period: n forcing periods
         self.fun = frequency_field(ode, Omega)
         self.variational = variational
         kinks = ode.kinks if options.split_at_kinks else np.zeros((0, self.n))

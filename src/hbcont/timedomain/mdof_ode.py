@@ -218,4 +218,4 @@ class MDOFODE:
 
     def state_from_hb(self, residual, x, Omega: float) -> np.ndarray:
         """The t = 0 state of the solution x of an :class:`MDOFHarmonicBalance` residual."""
-        return self.state_from_harmonics(residual.linear_response(x, Omega), Omega)
+        return self.state_from_harmonics(residual.linear_response(x, Omega), Omega / residual.period)

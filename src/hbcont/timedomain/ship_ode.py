@@ -261,6 +261,6 @@ class ShipODE:
         (:class:`hbcont.hb.ship_residual.ShipHarmonicBalance` or the paper's
         first-harmonic form); the modal response follows from the force harmonics.
         """
-        delta, force = residual.to_harmonics(x, Omega)
-        modal = self.model.modal_response(Omega, force)
-        return self.state_from_harmonics(HarmonicBasis.from_complex(delta), modal, Omega)
+        delta, _ = residual.to_harmonics(x, Omega)
+        modal = residual.linear_response(x, Omega)
+        return self.state_from_harmonics(HarmonicBasis.from_complex(delta), modal, Omega / residual.period)
