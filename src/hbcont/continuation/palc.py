@@ -270,7 +270,7 @@ def _end_at_edge(system, st, points, window, direction, options, lam_name):
 
 def continue_branch(system, x0, lam0: float, lam_end: float, *, options: ContinuationOptions = ContinuationOptions(),
                     should_stop=None, window=None, tangent_hint=None, ds0=None, on_step=None,
-                    lam_name: str = "lam", closed: bool = False) -> ContinuationResult:
+                    lam_name: str = "lam", closed: bool = False, stop_when=None) -> ContinuationResult:
     """Follow the branch through ``(x0, lam0)`` until lam leaves the window.
 
     The window is ``[lam0, lam_end]`` (or ``window=(lo, hi)``).  Folds (sign
@@ -280,7 +280,9 @@ def continue_branch(system, x0, lam0: float, lam_end: float, *, options: Continu
     restart a stored branch exactly where it stopped (resume).  ``on_step(stepper)``
     is called after every accepted step; ``lam_name`` names the parameter in messages.
     ``closed=True`` also ends the run when the branch comes back to its start
-    (an isolated closed curve), closing the point list.
+    (an isolated closed curve), closing the point list.  ``stop_when(x, lam)``, when given,
+    is asked after every accepted point; a message it returns ends the run there with
+    ``Termination.EVENT`` (e.g. a switched branch that has rejoined the branch it left).
     """
     lo, hi = window if window is not None else (min(lam0, lam_end), max(lam0, lam_end))
     direction = 1.0 if lam_end >= lam0 else -1.0
@@ -320,6 +322,10 @@ def continue_branch(system, x0, lam0: float, lam_end: float, *, options: Continu
         lams.append(st.lam)
         xs.append(st.x)
         ts.append(st.t)
+        event = stop_when(st.x, st.lam) if stop_when is not None else None
+        if event:
+            term, msg = Termination.EVENT, f"{event} at {lam_name} = {st.lam:.10g}"
+            break
         if closed and st.counters["steps"] > options.closed_min_steps \
                 and st.norm(np.append(xs[0] - st.x, lams[0] - st.lam)) < st.ds:
             lams.append(lams[0])

@@ -16,11 +16,12 @@ module             options
 =================  =====================================================
 """
 from .base import IMPLICIT, METHODS, _Options, check_integrator
-from .continuation import ContinuationOptions, FoldCurveOptions, NewtonOptions, PieceOptions, SweepOptions
+from .continuation import (ContinuationOptions, FoldCurveOptions, NewtonOptions, PieceOptions, SweepOptions,
+                           SwitchOptions)
 from .hb import QUADRATURES, HBOptions
 from .stability import FD_SCHEMES, MONODROMY, ShootingOptions, StabilityOptions
 from .timedomain import RampOptions, SteadyStateOptions
 
-__all__ = ["NewtonOptions", "SweepOptions", "ContinuationOptions", "PieceOptions", "FoldCurveOptions", "HBOptions", "StabilityOptions",
+__all__ = ["NewtonOptions", "SweepOptions", "ContinuationOptions", "PieceOptions", "FoldCurveOptions", "SwitchOptions", "HBOptions", "StabilityOptions",
            "ShootingOptions", "SteadyStateOptions", "RampOptions", "QUADRATURES", "MONODROMY", "FD_SCHEMES", "METHODS",
            "IMPLICIT", "check_integrator", "_Options"]

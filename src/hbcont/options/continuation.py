@@ -324,3 +324,29 @@ class FoldCurveOptions(_Options):
         for name in ("log_ratio", "rel_step", "same_rtol", "on_curve_tol", "on_curve_window", "on_curve_min_step",
                      "on_curve_xtol"):
             positive(f"fold_curves.{name}", getattr(self, name))
+
+
+@dataclass(frozen=True)
+class SwitchOptions(_Options):
+    """Branch switching at a branch point or a period doubling (:mod:`hbcont.continuation.switching`).
+
+    Attributes
+    ----------
+    step : float
+        The first point of the bifurcating branch is corrected on the hyperplane through
+        ``y_bp + step * max(|x_bp|, floor) * d`` orthogonal to the bifurcating direction d
+        (scaled metric of the continuation; default 0.02, a 2 % perturbation).
+    floor : float
+        Smallest scale of that step (default 1e-8).
+    corrector_iter : int
+        Newton iterations of that first correction (default 30).
+    """
+
+    step: float = 0.02
+    floor: float = 1e-8
+    corrector_iter: int = 30
+
+    def __post_init__(self):
+        positive("switch.step", self.step)
+        positive("switch.floor", self.floor)
+        count("switch.corrector_iter", self.corrector_iter, 1)
