@@ -64,13 +64,21 @@ class HarmonicBalance(Protocol):
     harmonics: int
     n_unknowns: int
 
-    def residual(self, x: Array, Omega: float) -> Array: ...
+    def residual(self, x: Array, Omega: float) -> Array:
+        """R(x, Omega) of the harmonic balance, shape (n_unknowns,)."""
+        ...
 
-    def linearize(self, x: Array, Omega: float, need_lambda: bool = True) -> tuple: ...
+    def linearize(self, x: Array, Omega: float, need_lambda: bool = True) -> tuple:
+        """``(R, dR/dx, dR/dOmega)`` at (x, Omega); the last is None when ``need_lambda`` is False."""
+        ...
 
-    def initial_guess(self, Omega: float) -> Array: ...
+    def initial_guess(self, Omega: float) -> Array:
+        """One start value at Omega: the response of the linear part (or linearised model)."""
+        ...
 
-    def candidate_starts(self, Omega: float) -> Iterable[Array]: ...
+    def candidate_starts(self, Omega: float) -> Iterable[Array]:
+        """Start values at Omega, best first; may be a generator (computed only as far as it is used)."""
+        ...
 
     def coefficients(self, x: Array) -> Array:
         """The analysed coordinates' real coefficients ``[a0, a1, b1, ...]`` (the stored ``coefficients``)."""
@@ -117,9 +125,13 @@ class ForceLaw(Protocol):
     degree: int           # its degree (0 when not a polynomial)
     bounded_slope: bool   # f' finite everywhere
 
-    def force(self, u: Array) -> Array: ...
+    def force(self, u: Array) -> Array:
+        """f(u) at the samples u (same shape)."""
+        ...
 
-    def derivative(self, u: Array) -> Array: ...
+    def derivative(self, u: Array) -> Array:
+        """f'(u) at the samples u (same shape; may be infinite at u = 0 when the slope is unbounded)."""
+        ...
 
 
 @runtime_checkable
@@ -129,15 +141,29 @@ class Quadrature(Protocol):
     law: ForceLaw
     finite_slope: bool
 
-    def evaluate(self, x: Array, jacobian: bool = True) -> tuple: ...
+    def evaluate(self, x: Array, jacobian: bool = True) -> tuple:
+        """``(F, dF/dx)`` of f(u(theta)) for the signal u = S(theta) x.
 
-    def evaluate_columns(self, X: Array) -> Array: ...
+        F are the real coefficients (2H+1,), dF/dx their (2H+1, 2H+1) Jacobian (None
+        when ``jacobian`` is False).
+        """
+        ...
 
-    def derivative_harmonics(self, x: Array, m_max: int) -> ComplexArray: ...
+    def evaluate_columns(self, X: Array) -> Array:
+        """Force coefficients of every column of X (2H+1, P), shape (2H+1, P)."""
+        ...
 
-    def derivative_harmonics_many(self, X: Array, m_max: int) -> ComplexArray: ...
+    def derivative_harmonics(self, x: Array, m_max: int) -> ComplexArray:
+        """Complex h_m = (1/2pi) int f'(u(theta)) e^{-i m theta} dtheta, m = 0..m_max: (m_max+1,)."""
+        ...
 
-    def pointwise_derivative(self, u: Array) -> Array: ...
+    def derivative_harmonics_many(self, X: Array, m_max: int) -> ComplexArray:
+        """:meth:`derivative_harmonics` of every column of X (2H+1, P), shape (P, m_max+1)."""
+        ...
+
+    def pointwise_derivative(self, u: Array) -> Array:
+        """f'(u) at the values u (same shape)."""
+        ...
 
 
 __all__ = ["Array", "ComplexArray", "Residual", "StartingResidual", "HarmonicBalance", "System", "ForceLaw",

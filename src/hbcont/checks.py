@@ -14,7 +14,24 @@ from .errors import InputError
 
 
 def check(name: str, value, ok: bool, allowed: str) -> None:
-    """Raise :class:`InputError` (``name``, ``value``, ``allowed``) unless ``ok``."""
+    """Raise :class:`InputError` (``name``, ``value``, ``allowed``) unless ``ok``.
+
+    Parameters
+    ----------
+    name : str
+        The field named in the message.
+    value : object
+        The value quoted in the message.
+    ok : bool
+        The outcome of the caller's test.
+    allowed : str
+        What the field accepts, for the message.
+
+    Raises
+    ------
+    InputError
+        When ``ok`` is false.
+    """
     if not ok:
         raise InputError(name, value, allowed)
 
@@ -51,14 +68,50 @@ def real(name: str, value, allowed: str) -> float:
 
 
 def integer(name: str, value, allowed: str) -> int:
-    """``value`` as an int (numpy integers welcome, bools and floats not); else :class:`InputError`."""
+    """``value`` as an int (numpy integers welcome, bools and floats not).
+
+    Parameters
+    ----------
+    name : str
+        The field named in the message (a config key or an argument).
+    value : object
+        The value to check.
+    allowed : str
+        What the field accepts, for the message.
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    InputError
+        For a bool or anything that is not an integral number.
+    """
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
         raise InputError(name, value, f"expected an integer; {allowed}")
     return int(value)
 
 
 def positive(name: str, value) -> float:
-    """A finite number > 0."""
+    """``value`` as a finite float > 0.
+
+    Parameters
+    ----------
+    name : str
+        The field named in the message (a config key or an argument).
+    value : object
+        The value to check.
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    InputError
+        For a non-number, a bool, an infinity, a NaN or a value <= 0.
+    """
     allowed = "use a finite number > 0"
     v = real(name, value, allowed)
     check(name, value, v > 0, allowed)
@@ -66,7 +119,24 @@ def positive(name: str, value) -> float:
 
 
 def nonnegative(name: str, value) -> float:
-    """A finite number >= 0."""
+    """``value`` as a finite float >= 0.
+
+    Parameters
+    ----------
+    name : str
+        The field named in the message (a config key or an argument).
+    value : object
+        The value to check.
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    InputError
+        For a non-number, a bool, an infinity, a NaN or a value < 0.
+    """
     allowed = "use a finite number >= 0"
     v = real(name, value, allowed)
     check(name, value, v >= 0, allowed)
@@ -74,14 +144,50 @@ def nonnegative(name: str, value) -> float:
 
 
 def positive_or_inf(name: str, value) -> float:
-    """A number > 0, infinity allowed (a step limit that may be off)."""
+    """``value`` as a float > 0, infinity allowed (a step limit that may be off).
+
+    Parameters
+    ----------
+    name : str
+        The field named in the message (a config key or an argument).
+    value : object
+        The value to check.
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    InputError
+        For a non-number, a bool, a NaN or a value <= 0.
+    """
     allowed = "use a number > 0 (inf for no limit)"
     check(name, value, isinstance(value, numbers.Real) and not isinstance(value, bool) and value > 0, allowed)
     return float(value)
 
 
 def count(name: str, value, minimum: int) -> int:
-    """An integer >= ``minimum``."""
+    """``value`` as an int >= ``minimum``.
+
+    Parameters
+    ----------
+    name : str
+        The field named in the message (a config key or an argument).
+    value : object
+        The value to check.
+    minimum : int
+        The smallest value allowed.
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    InputError
+        For a non-integer, a bool or a value below ``minimum``.
+    """
     allowed = f"use an integer >= {minimum}"
     v = integer(name, value, allowed)
     check(name, value, v >= minimum, allowed)
@@ -89,19 +195,75 @@ def count(name: str, value, minimum: int) -> int:
 
 
 def flag(name: str, value) -> bool:
-    """True or False (not 0 or 1)."""
+    """``value`` if it is True or False (0 and 1 are rejected).
+
+    Parameters
+    ----------
+    name : str
+        The field named in the message (a config key or an argument).
+    value : object
+        The value to check.
+
+    Returns
+    -------
+    bool
+
+    Raises
+    ------
+    InputError
+        For anything but a bool.
+    """
     check(name, value, isinstance(value, bool), "use True or False")
     return value
 
 
 def choice(name: str, value, options) -> object:
-    """One of ``options``."""
+    """``value`` if it is one of ``options``.
+
+    Parameters
+    ----------
+    name : str
+        The field named in the message (a config key or an argument).
+    value : object
+        The value to check.
+    options : iterable
+        The allowed values (listed in the message).
+
+    Returns
+    -------
+    object
+        ``value`` unchanged.
+
+    Raises
+    ------
+    InputError
+        For a value not in ``options``.
+    """
     check(name, value, value in tuple(options), f"use one of {list(options)}")
     return value
 
 
 def fraction(name: str, value, low_open: bool = True) -> float:
-    """A number in (0, 1) (or [0, 1) with ``low_open=False``)."""
+    """``value`` as a float in (0, 1), or in [0, 1) with ``low_open=False``.
+
+    Parameters
+    ----------
+    name : str
+        The field named in the message (a config key or an argument).
+    value : object
+        The value to check.
+    low_open : bool
+        Exclude 0 (default True).
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    InputError
+        For a non-number, a bool, or a value outside the interval.
+    """
     allowed = "use a number with 0 < value < 1" if low_open else "use a number with 0 <= value < 1"
     v = real(name, value, allowed)
     check(name, value, (0.0 < v if low_open else 0.0 <= v) and v < 1.0, allowed)

@@ -16,7 +16,28 @@ import enum
 class InputError(ValueError):
     """Bad user input: a config key, an argument or a file with a wrong value.
 
-    The message is one line: ``<field>: <value> is not allowed; <what is>``.
+    A ``ValueError``, raised at once, before any computation.  The message is one
+    line: ``<field>: <value> is not allowed; <what is>``.
+
+    Parameters
+    ----------
+    field : str
+        The config key, argument or file part at fault (e.g. ``"isolator.q"``).
+    value : object
+        The rejected value (quoted with ``repr`` in the message).
+    allowed : str
+        What is allowed instead, as a sentence fragment.
+
+    Attributes
+    ----------
+    field, value, allowed
+        The three parts of the message.
+
+    Examples
+    --------
+    >>> from hbcont.errors import InputError
+    >>> str(InputError("isolator.q", -1.0, "use an exponent with 0 < value <= 10"))
+    'isolator.q: -1.0 is not allowed; use an exponent with 0 < value <= 10'
     """
 
     def __init__(self, field: str, value, allowed: str):
@@ -31,7 +52,21 @@ class FileFormatError(InputError):
 
 
 class ConvergenceError(RuntimeError):
-    """A numerical failure; ``partial`` holds what was computed before it."""
+    """A numerical failure; ``partial`` holds what was computed before it.
+
+    Raised by the top-level calls (``hbcont.trace``, ``sweep``, ``solve``, ...)
+    when a computation does not converge and the caller did not ask for the
+    result instead (``raise_on_failure=False``).
+
+    Parameters
+    ----------
+    message : str
+        What failed and what to change.
+    partial : object, optional
+        The partial result (usually a :class:`~hbcont.branch.Branch` with the
+        points computed before the failure, or a
+        :class:`~hbcont.stability.exact_orbit.ShootingResult`).
+    """
 
     def __init__(self, message: str, partial=None):
         super().__init__(message)
@@ -73,6 +108,7 @@ class Termination(enum.StrEnum):
 
     @property
     def advice(self) -> str:
+        """What this termination means and what to change, as a sentence fragment."""
         return _ADVICE[self]
 
 
@@ -127,6 +163,7 @@ class SteadyStateStatus(enum.Enum):
 
     @property
     def success(self) -> bool:
+        """The steady state converged (status ``converged``)."""
         return self is SteadyStateStatus.CONVERGED
 
     @property
@@ -136,6 +173,7 @@ class SteadyStateStatus(enum.Enum):
 
     @property
     def advice(self) -> str:
+        """What this outcome means and what to change, as a sentence fragment."""
         return _STEADY_STATE_STATUS_ADVICE[self]
 
 
@@ -164,6 +202,7 @@ class RampStatus(enum.Enum):
 
     @property
     def success(self) -> bool:
+        """The ramp reached its end frequency (status ``completed``)."""
         return self is RampStatus.COMPLETED
 
     @property
@@ -173,6 +212,7 @@ class RampStatus(enum.Enum):
 
     @property
     def advice(self) -> str:
+        """What this outcome means and what to change, as a sentence fragment."""
         return _RAMP_STATUS_ADVICE[self]
 
 
@@ -197,10 +237,12 @@ class ShootingStatus(enum.Enum):
 
     @property
     def success(self) -> bool:
+        """Newton on the period map converged (status ``converged``)."""
         return self is ShootingStatus.CONVERGED
 
     @property
     def advice(self) -> str:
+        """What this outcome means and what to change, as a sentence fragment."""
         return _SHOOTING_STATUS_ADVICE[self]
 
 

@@ -135,7 +135,8 @@ class ContinuationOptions(_Options):
     xtol : float
         Corrector converged when the scaled update is below this (default 1e-10).
     ftol : float
-        ... or the residual inf-norm below this (default 1e-13 times the residual scale).
+        ... or the residual inf-norm below this (default 1e-13, absolute: in the units of
+        the residual).
     detect_folds : bool
         Detect and locate folds (default True).
     fold_tol : float

@@ -82,9 +82,38 @@ class HBOptions(_Options):
         check("hb.quadrature", self.quadrature, self.quadrature in QUADRATURES, f"use one of {list(QUADRATURES)}")
 
     def samples(self, H: int) -> int:
-        """The grid size N for H harmonics."""
+        """The AFT grid size N for H harmonics.
+
+        Parameters
+        ----------
+        H : int
+            Number of harmonics.
+
+        Returns
+        -------
+        int
+            ``time_samples`` if set, else ``max(min_time_samples, samples_per_coefficient (2H+1))``
+            (64 for H <= 3 with the defaults).
+
+        Examples
+        --------
+        >>> from hbcont.options import HBOptions
+        >>> HBOptions().samples(3), HBOptions().samples(7), HBOptions(time_samples=256).samples(7)
+        (64, 120, 256)
+        """
         return self.time_samples or max(self.min_time_samples, self.samples_per_coefficient * (2 * H + 1))
 
     def nodes_for(self, H: int) -> int:
-        """Gauss–Jacobi nodes per interval for H harmonics."""
+        """Gauss–Jacobi nodes per interval between zero crossings for H harmonics.
+
+        Parameters
+        ----------
+        H : int
+            Number of harmonics.
+
+        Returns
+        -------
+        int
+            ``nodes`` if set, else ``max(min_nodes, nodes_per_harmonic H)``.
+        """
         return self.nodes or max(self.min_nodes, self.nodes_per_harmonic * H)

@@ -143,7 +143,7 @@ class ShootingOptions(_Options):
         Jacobian diag(J, J x I) of the augmented system (exact for the state
         part, the second-derivative coupling omitted).
     rtol, atol : float
-        Integrator tolerances (defaults 1e-11, 1e-13), for the state and the
+        Integrator tolerances (defaults 1e-12, 1e-14), for the state and the
         variational part alike.
     max_step : float
         Largest integrator step in T (default inf).

@@ -142,7 +142,14 @@ class RampOptions(_Options):
                "use true or false")
 
     def settle_options(self) -> SteadyStateOptions:
-        """The steady-state options of the start at Omega_a."""
+        """The steady-state options of the start at Omega_a.
+
+        Returns
+        -------
+        SteadyStateOptions
+            This ramp's integrator settings (method, rtol, atol, max_step,
+            split_at_kinks) with ``tol = settle_tol`` and ``max_periods = settle_max_periods``.
+        """
         return SteadyStateOptions(method=self.method, rtol=self.rtol, atol=self.atol, max_step=self.max_step,
                                   tol=self.settle_tol, max_periods=self.settle_max_periods,
                                   split_at_kinks=self.split_at_kinks)
