@@ -36,11 +36,32 @@ SERIES_BELOW = 1e-3
 PITCH_SERIES = ((1, 6.0), (3, -240.0), (5, 26880.0))
 
 def free_free_roots(count: int) -> np.ndarray:
-    """First ``count`` positive roots ``x`` of ``cos x cosh x = 1``.
+    """First ``count`` positive roots ``x = beta_n L`` of ``cos x cosh x = 1`` (eq. 7a).
 
     Root ``j`` (j = 1, 2, ...) lies in ``(j pi, (j+1) pi)``; it is found by
     Brent's method on the overflow-free form ``cos x - 1/cosh x`` to full
     double precision.
+
+    Parameters
+    ----------
+    count : int
+        Number of roots (elastic modes), >= 0.
+
+    Returns
+    -------
+    (count,) array
+        The dimensionless roots beta_n L, increasing (4.7300, 7.8532, 10.9956, ...).
+
+    Raises
+    ------
+    ValueError
+        For ``count < 0``.
+
+    Examples
+    --------
+    >>> from hbcont.models.beam import free_free_roots
+    >>> free_free_roots(3).round(4)
+    array([ 4.73  ,  7.8532, 10.9956])
     """
     if count < 0:
         raise ValueError(f"count: {count!r} is not allowed; use an integer >= 0")
@@ -63,16 +84,38 @@ def _sinc_exp(theta: np.ndarray) -> np.ndarray:
 
 @dataclass(frozen=True)
 class FreeFreeBeamModes:
-    """Heave, pitch and ``n_elastic`` elastic dry modes of a beam of length L.
+    """Heave, pitch and ``n_elastic`` elastic dry modes of a uniform free–free beam of length L.
+
+    Parameters
+    ----------
+    length : float
+        Beam length L [m], > 0.
+    n_elastic : int
+        Elastic modes besides heave and pitch, >= 0.
 
     Attributes
     ----------
-    length : float
-        Beam length L [m].
+    n_modes : int
+        ``n_elastic + 2``; the mode order is heave, pitch, then the elastic modes.
     beta : (n_modes,) array
         Wave numbers beta_n [1/m]; zero for the two rigid modes.
     alpha : (n_modes,) array
         Mode coefficients alpha_n (eq. 7c, corrected); zero for rigid modes.
+
+    Raises
+    ------
+    ValueError
+        For ``length <= 0`` or ``n_elastic < 0``.
+
+    Examples
+    --------
+    >>> from hbcont.models.beam import FreeFreeBeamModes
+    >>> modes = FreeFreeBeamModes(143.0, 2)
+    >>> modes.n_modes, modes.beta_L.round(4)
+    (4, array([0.    , 0.    , 4.73  , 7.8532]))
+    >>> modes.shape([0.0, 143.0]).round(6)          # W_n = +-2 at the free ends
+    array([[ 1., -1.,  2.,  2.],
+           [ 1.,  1.,  2., -2.]])
     """
 
     length: float
@@ -97,6 +140,7 @@ class FreeFreeBeamModes:
 
     @property
     def n_modes(self) -> int:
+        """Number of modes, ``n_elastic + 2`` (heave and pitch first)."""
         return self.n_elastic + 2
 
     @property
@@ -106,10 +150,12 @@ class FreeFreeBeamModes:
 
     @property
     def beta(self) -> np.ndarray:
+        """Wave numbers beta_n = (beta_n L) / L [1/m], zero for the rigid modes, shape (n_modes,)."""
         return self.beta_L / self.length
 
     @property
     def alpha(self) -> np.ndarray:
+        """Mode coefficients alpha_n of the elastic modes (corrected eq. 7c), zero for the rigid modes."""
         return np.concatenate([[0.0, 0.0], self._alpha])
 
     @property
@@ -124,9 +170,26 @@ class FreeFreeBeamModes:
         return self.beta ** 4 * self.modal_mass_integral
 
     def shape(self, x, derivative: int = 0) -> np.ndarray:
-        """Mode shapes (or their x-derivatives) at positions ``x`` [m].
+        """Mode shapes W_n(x), or their x-derivatives, at positions ``x``.
 
-        Returns an array of shape ``x.shape + (n_modes,)``.
+        Parameters
+        ----------
+        x : float or array_like
+            Positions along the beam [m], 0 <= x <= L.
+        derivative : {0, 1, 2, 3}
+            Order of the x-derivative (default 0: the shapes themselves).
+
+        Returns
+        -------
+        array of shape ``x.shape + (n_modes,)``
+            W_n (dimensionless; ``int_0^L W_n^2 dx = L`` for the elastic modes) or its
+            derivative [m^-derivative], evaluated in the overflow-free form of the
+            module docstring.
+
+        Raises
+        ------
+        ValueError
+            For a derivative order outside 0..3.
         """
         if derivative not in (0, 1, 2, 3):
             raise ValueError(f"derivative: {derivative!r} is not allowed; use 0, 1, 2 or 3")
@@ -157,6 +220,16 @@ class FreeFreeBeamModes:
 
         The real part is ``S2_n = int W_n cos(kx) dx`` and minus the imaginary
         part ``S4_n = int W_n sin(kx) dx`` (paper eq. 13b, dimensional).
+
+        Parameters
+        ----------
+        wavenumber : float
+            Wave number k = 2 pi / lambda [1/m].
+
+        Returns
+        -------
+        (n_modes,) complex array
+            ``S2_n - i S4_n`` [m] for every mode.
         """
         k = float(wavenumber)
         L = self.length

@@ -24,7 +24,24 @@ from .nonlinear import Cubic, PowerLaw
 
 @dataclass(frozen=True)
 class Element:
-    """A nonlinear force law acting on ``c^T y`` (``on="displacement"``) or ``c^T y'``."""
+    """A nonlinear force law acting on ``c^T y`` (``on="displacement"``) or ``c^T y'``.
+
+    Attributes
+    ----------
+    law : ForceLaw
+        The scalar law f(u) (:mod:`hbcont.models.nonlinear`).
+    direction : tuple of float
+        The vector c (length ndof): ``e_i`` grounds the element at DOF i,
+        ``e_i - e_j`` puts it between DOFs i and j; the force ``c f(u)`` acts back
+        along c.
+    on : {"displacement", "velocity"}
+        Whether u is ``c^T y`` (a spring) or ``c^T y'`` (a damper).
+
+    Raises
+    ------
+    InputError
+        For another value of ``on``.
+    """
 
     law: object
     direction: tuple
@@ -37,7 +54,31 @@ class Element:
 
 @dataclass(frozen=True)
 class MDOFModel:
-    """Mass, damping and stiffness matrices, nonlinear elements and forcing amplitude."""
+    """Mass, damping and stiffness matrices, nonlinear elements and forcing amplitude.
+
+    The equations of motion are
+    ``M y'' + C y' + K y + sum_e c_e f_e(u_e) = Re(force e^{i Omega t})`` in the
+    model's own (physical) units, Omega the forcing frequency itself.
+
+    Attributes
+    ----------
+    M, C, K : (n, n) arrays
+        Mass, viscous damping and stiffness matrices (finite; K nonsingular).
+    elements : tuple of Element
+        The nonlinear elements.
+    force : (n,) complex array
+        Complex forcing amplitude per DOF.
+    name : str
+        Model name stored with branches (``"duffing"``, ``"two-dof"``, ...).
+    dof_names : tuple of str
+        Names of the DOFs (optional).
+
+    Raises
+    ------
+    InputError
+        A matrix that is not finite n x n, a singular K (rigid-body modes), a
+        force or element direction of the wrong length.
+    """
 
     M: np.ndarray
     C: np.ndarray
@@ -68,10 +109,19 @@ class MDOFModel:
 
     @property
     def ndof(self) -> int:
+        """Number of degrees of freedom n."""
         return self.M.shape[0]
 
     def coordinates(self):
-        """Distinct element directions (rows of C^T) and, per direction, its elements."""
+        """Distinct element directions (rows of C_d) and, per direction, its elements.
+
+        Returns
+        -------
+        (dirs, groups)
+            ``dirs`` is an (m, ndof) array of the distinct directions in first-seen
+            order (the element coordinates ``u = C_d y`` that the harmonic balance
+            solves for); ``groups[j]`` lists the elements acting along ``dirs[j]``.
+        """
         dirs, groups = [], []
         for e in self.elements:
             d = tuple(float(v) for v in e.direction)
@@ -83,7 +133,29 @@ class MDOFModel:
 
 
 def duffing(mass=1.0, damping=0.04, stiffness=1.0, cubic=1.0, force=0.3) -> MDOFModel:
-    """m x'' + c x' + k x + k3 x^3 = F cos(Omega t)."""
+    """The Duffing oscillator ``m x'' + c x' + k x + k3 x^3 = F cos(Omega t)``.
+
+    Parameters
+    ----------
+    mass, damping, stiffness : float
+        m, c and k (defaults 1, 0.04, 1: damping ratio 0.02).
+    cubic : float
+        k3 of the cubic spring (default 1; negative softens).
+    force : float
+        Forcing amplitude F (default 0.3).
+
+    Returns
+    -------
+    MDOFModel
+        One DOF ``"x"`` with a grounded :class:`~hbcont.models.nonlinear.Cubic` element.
+
+    Examples
+    --------
+    >>> from hbcont.models.mdof import duffing
+    >>> m = duffing(damping=0.1)
+    >>> m.ndof, m.name, m.C
+    (1, 'duffing', array([[0.1]]))
+    """
     return MDOFModel(M=[[mass]], C=[[damping]], K=[[stiffness]], elements=(Element(Cubic(cubic), (1.0,)),),
                      force=np.array([force]), name="duffing", dof_names=("x",))
 
@@ -93,6 +165,31 @@ def two_dof(m1=1.0, m2=1.0, c1=0.02, c2=0.02, k1=1.0, k2=1.0, k3=0.5, force=(0.1
 
     The classical benchmark of NLvib's examples: M = diag(m1, m2),
     K = [[k1 + k2, -k2], [-k2, k2]], C likewise with c1, c2.
+
+    Parameters
+    ----------
+    m1, m2 : float
+        Masses (default 1).
+    c1, c2 : float
+        Dampers mass 1 to ground and between the masses (default 0.02).
+    k1, k2 : float
+        Springs mass 1 to ground and between the masses (default 1).
+    k3 : float
+        Cubic spring coefficient (default 0.5).
+    force : (2,) sequence
+        Forcing amplitudes on mass 1 and mass 2 (default (0.1, 0.0)).
+
+    Returns
+    -------
+    MDOFModel
+        DOFs ``("x1", "x2")``, one element coordinate (x1).
+
+    Examples
+    --------
+    >>> from hbcont.models.mdof import two_dof
+    >>> two_dof().K
+    array([[ 2., -1.],
+           [-1.,  1.]])
     """
     M = np.diag([m1, m2])
     K = np.array([[k1 + k2, -k2], [-k2, k2]])
@@ -103,7 +200,35 @@ def two_dof(m1=1.0, m2=1.0, c1=0.02, c2=0.02, k1=1.0, k2=1.0, k3=0.5, force=(0.1
 
 def power_law_oscillator(mass=1.0, damping=0.02, stiffness=1.0, k_nl=1.0, q=2.0, c_nl=0.0, p=1.0,
                          force=0.1) -> MDOFModel:
-    """1-DOF oscillator with power-law spring and damper: the isolator law on a rigid base."""
+    """One-DOF oscillator with a power-law spring and damper: the isolator law on a rigid base.
+
+    ``m x'' + c x' + k x + k_nl x|x|^(q-1) + c_nl x'|x'|^(p-1) = F cos(Omega t)``.
+
+    Parameters
+    ----------
+    mass, damping, stiffness : float
+        m, the linear damping c and the linear stiffness k (defaults 1, 0.02, 1).
+    k_nl : float
+        Coefficient of the power-law spring (default 1).
+    q : float
+        Its exponent, 0 < q <= 10 (default 2).
+    c_nl : float
+        Coefficient of the power-law damper; 0 (default) leaves it out.
+    p : float
+        Its exponent (default 1).
+    force : float
+        Forcing amplitude F (default 0.1).
+
+    Returns
+    -------
+    MDOFModel
+        Named ``"power-law"``.
+
+    Raises
+    ------
+    InputError
+        An exponent outside (0, 10] or a non-finite coefficient.
+    """
     elements = [Element(PowerLaw(k_nl, q), (1.0,))]
     if c_nl:
         elements.append(Element(PowerLaw(c_nl, p), (1.0,), on="velocity"))

@@ -27,6 +27,26 @@ class PowerLaw:
     """``f(u) = c u |u|^(e-1)`` for a real exponent e > 0 (sign-safe).
 
     ``f'(u) = c e |u|^(e-1)``, infinite at u = 0 when e < 1.
+
+    Attributes
+    ----------
+    coefficient : float
+        c, finite.
+    exponent : float
+        e, 0 < e <= 10 (:data:`hbcont.limits.MAX_EXPONENT`).
+
+    Raises
+    ------
+    InputError
+        An exponent outside (0, 10] or a non-finite coefficient.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from hbcont.models.nonlinear import PowerLaw
+    >>> law = PowerLaw(2.0, 0.5)
+    >>> law.force(np.array([-4.0, 0.0, 4.0])), law.smooth, law.bounded_slope
+    (array([-4.,  0.,  4.]), False, False)
     """
 
     coefficient: float
@@ -55,12 +75,36 @@ class PowerLaw:
         return self.exponent >= 1.0
 
     def force(self, u):
+        """The force ``c sign(u) |u|^e`` (``c u`` exactly for e = 1).
+
+        Parameters
+        ----------
+        u : array_like
+            Samples of the argument (a displacement or a velocity).
+
+        Returns
+        -------
+        array, the shape of ``u``
+            Finite for every e > 0, 0 at u = 0.
+        """
         e = self.exponent
         if e == 1.0:
             return self.coefficient * u
         return self.coefficient * np.sign(u) * np.abs(u) ** e  # finite at u = 0 for every e > 0
 
     def derivative(self, u):
+        """The slope ``f'(u) = c e |u|^(e-1)`` (the constant c for e = 1).
+
+        Parameters
+        ----------
+        u : array_like
+            Samples of the argument (a displacement or a velocity).
+
+        Returns
+        -------
+        array, the shape of ``u``
+            Infinite at u = 0 when e < 1.
+        """
         e = self.exponent
         if e == 1.0:
             return np.full_like(np.asarray(u, dtype=float), self.coefficient)
@@ -79,7 +123,31 @@ class Cubic:
     bounded_slope = True
 
     def force(self, u):
+        """The force ``c u^3``.
+
+        Parameters
+        ----------
+        u : array_like
+            Samples of the argument (a displacement or a velocity).
+
+        Returns
+        -------
+        array, the shape of ``u``
+            ``c u^3``.
+        """
         return self.coefficient * u * u * u
 
     def derivative(self, u):
+        """The slope ``f'(u) = 3 c u^2``.
+
+        Parameters
+        ----------
+        u : array_like
+            Samples of the argument (a displacement or a velocity).
+
+        Returns
+        -------
+        array, the shape of ``u``
+            ``3 c u^2``.
+        """
         return 3.0 * self.coefficient * u * u

@@ -40,7 +40,32 @@ from .beam import FreeFreeBeamModes
 
 @dataclass(frozen=True)
 class ShipParameters:
-    """The hull and the water, SI units (config section ``[ship]``)."""
+    """The hull and the water, SI units (config section ``[ship]``).
+
+    Attributes
+    ----------
+    length, breadth, draught : float
+        L, B and d [m] (defaults 143, 21.3, 7.5: the paper's ship).
+    mass : float
+        Displacement M_b [kg] (default 2.35e7).
+    EI : float
+        Bending stiffness [N m^2] (default 5.43e12).
+    added_mass : float
+        rho_a [kg/m] (default 0).
+    fluid_damping : float
+        b [N s/m^2] (default 1.9e4).
+    elastic_modes : int
+        Elastic modes besides heave and pitch, 0 (rigid ship) to
+        :data:`~hbcont.limits.MAX_ELASTIC_MODES` (default 3).
+    water_density, gravity : float
+        rho [kg/m^3] and g [m/s^2] (defaults 1025, 9.81); buoyancy k_w = rho g B.
+
+    Raises
+    ------
+    InputError
+        A value that is not positive (non-negative for added_mass and
+        fluid_damping) or an elastic mode count out of range.
+    """
 
     length: float = 143.0
     breadth: float = 21.3
@@ -65,7 +90,20 @@ class ShipParameters:
 
 @dataclass(frozen=True)
 class EquipmentParameters:
-    """Equipment mass [kg] and mounting position x_c / L (``[equipment]``)."""
+    """Equipment mass [kg] and mounting position x_c / L (``[equipment]``).
+
+    Attributes
+    ----------
+    mass : float
+        M [kg], > 0 (default 9.6e3).
+    position : float
+        x_c / L in [0, 1] (default 0.25).
+
+    Raises
+    ------
+    InputError
+        A non-positive mass or a position outside [0, 1].
+    """
 
     mass: float = 9.6e3
     position: float = 0.25
@@ -78,9 +116,21 @@ class EquipmentParameters:
 
 @dataclass(frozen=True)
 class IsolatorParameters:
-    """Isolator law ``C d'|d'|^(p-1) + K d|d|^(q-1)`` (``[isolator]``).
+    """Isolator law ``f_c = C d'|d'|^(p-1) + K d|d|^(q-1)`` (``[isolator]``, eq. 1c).
 
-    K in N/m^q, C in N (s/m)^p; 0 < p, q <= 10.
+    Attributes
+    ----------
+    stiffness : float
+        K [N/m^q], > 0 (default 1.92e6).
+    damping : float
+        C [N (s/m)^p], >= 0 (default 2e3).
+    p, q : float
+        Damping and stiffness exponents, 0 < p, q <= 10 (defaults 1, 1: linear).
+
+    Raises
+    ------
+    InputError
+        A value out of range.
     """
 
     stiffness: float = 1.92e6
@@ -99,7 +149,20 @@ class IsolatorParameters:
 
 @dataclass(frozen=True)
 class WaveParameters:
-    """Wave amplitude a [m] and wavelength lambda [m] (``[wave]``)."""
+    """Wave amplitude a [m] and wavelength lambda [m] (``[wave]``).
+
+    Attributes
+    ----------
+    amplitude : float
+        a [m], > 0 (default 1); the length scale of the nondimensional model.
+    wavelength : float
+        lambda [m], > 0 (default 143, the paper's L).
+
+    Raises
+    ------
+    InputError
+        A value that is not positive.
+    """
 
     amplitude: float = 1.0
     wavelength: float = 143.0
@@ -118,14 +181,39 @@ class ShipModel:
 
     Attributes
     ----------
-    Xi : natural frequencies omega_n / Omega0 with buoyancy (eq. 12)
-    two_zeta_Xi : 2 xi_n Xi_n = b / ((rho_a + rho_b) Omega0), the modal damping
-    gamma : M / M_n, M_n = (rho_a + rho_b) int W_n^2 dx
-    Wc : W_n(x_c)
-    wave_shape : (S4 + i S2) / (M_n Omega0^2) [m^2/N]; multiplied by
-        ``k_w - rho_a omega^2 + i b omega`` it gives gQ_n (module docstring)
-    eta, p, q : isolator law in nondimensional form (eq. 11)
-    Omega0 : time scale [rad/s]; power_scale : W per nondimensional power unit
+    ship, equipment, isolator, wave : parameter sets
+        The SI parameters it was built from.
+    modes : FreeFreeBeamModes
+        The dry modes of the hull.
+    Omega0 : float
+        Time scale sqrt(K a^(q-1) / M) [rad/s]; Omega = omega_e / Omega0.
+    eta : float
+        Nondimensional isolator damping C a^(p-1) Omega0^(p-2) / (2 M) (eq. 12).
+    Xi : (n_modes,) array
+        Natural frequencies omega_n / Omega0 of the hull in water, with buoyancy (eq. 12).
+    two_zeta_Xi : (n_modes,) array
+        Modal damping 2 xi_n Xi_n = b / ((rho_a + rho_b) Omega0).
+    gamma : (n_modes,) array
+        M / M_n with M_n = (rho_a + rho_b) int W_n^2 dx.
+    Wc : (n_modes,) array
+        W_n(x_c), the mode shapes at the equipment.
+    wave_shape : (n_modes,) complex array
+        (S4 + i S2) / (M_n Omega0^2) [m^2/N]; multiplied by
+        ``k_w - rho_a omega^2 + i b omega`` it gives gQ_n (module docstring).
+    wave_c0, wave_c1, wave_c2 : float
+        k_w - rho_a omega_e^2 + i b omega_e written in Omega as
+        ``c0 - c2 Omega^2 + i c1 Omega``.
+    p, q : float
+        The isolator exponents (eq. 11).
+    power_scale : float
+        Watts per nondimensional power unit.
+
+    Examples
+    --------
+    >>> from hbcont.models.ship import ShipModel
+    >>> m = ShipModel.from_parameters()
+    >>> m.n_modes, round(m.Omega0, 4), m.Xi.round(4)
+    (5, 14.1421, array([0.0807, 0.0807, 0.452 , 1.2285, 2.4045]))
     """
 
     ship: ShipParameters
@@ -147,6 +235,21 @@ class ShipModel:
 
     @classmethod
     def from_parameters(cls, ship=None, equipment=None, isolator=None, wave=None) -> "ShipModel":
+        """Build the nondimensional model from SI parameter sets (eqs. 7–13).
+
+        Parameters
+        ----------
+        ship : ShipParameters, optional
+        equipment : EquipmentParameters, optional
+        isolator : IsolatorParameters, optional
+        wave : WaveParameters, optional
+            Each defaults to its class's defaults (the paper's ship with a linear
+            isolator, a wave of length L and amplitude 1 m).
+
+        Returns
+        -------
+        ShipModel
+        """
         ship = ship or ShipParameters()
         equipment = equipment or EquipmentParameters()
         isolator = isolator or IsolatorParameters()
@@ -180,14 +283,17 @@ class ShipModel:
     # ----------------------------------------------------------------- scales
     @property
     def p(self) -> float:
+        """Damping exponent p of the isolator."""
         return float(self.isolator.p)
 
     @property
     def q(self) -> float:
+        """Stiffness exponent q of the isolator."""
         return float(self.isolator.q)
 
     @property
     def n_modes(self) -> int:
+        """Number of hull modes (heave, pitch and the elastic ones)."""
         return int(self.Xi.size)
 
     @property
@@ -210,26 +316,66 @@ class ShipModel:
     def receptance(self, w) -> np.ndarray:
         """Modal receptances H_n(w) = 1 / (Xi_n^2 - w^2 + i 2 xi_n Xi_n w).
 
-        ``w`` is a nondimensional frequency (array); returns ``w.shape + (n_modes,)``.
+        Parameters
+        ----------
+        w : float or array_like
+            Nondimensional frequencies (k Omega for harmonic k).
+
+        Returns
+        -------
+        complex array of shape ``w.shape + (n_modes,)``
         """
         w = np.asarray(w, dtype=float)[..., None]
         return 1.0 / (self.Xi ** 2 - w * w + 1j * self.two_zeta_Xi * w)
 
     def wave_force(self, Omega: float) -> np.ndarray:
-        """gQ_n(Omega): the wave's modal load divided by M_n a Omega0^2 (complex)."""
+        """gQ_n(Omega): the wave's modal load divided by M_n a Omega0^2 (corrected eq. 13a).
+
+        Parameters
+        ----------
+        Omega : float
+            Nondimensional encounter frequency omega_e / Omega0.
+
+        Returns
+        -------
+        (n_modes,) complex array
+            ``wave_shape (c0 - c2 Omega^2 + i c1 Omega)``; the load on mode n is
+            ``Re(gQ_n e^{i Omega T})``.
+        """
         return self.wave_shape * complex(self.wave_c0 - self.wave_c2 * Omega ** 2, self.wave_c1 * Omega)
 
     def wave_force_derivative(self, Omega: float) -> np.ndarray:
-        """d gQ_n / d Omega."""
+        """d gQ_n / d Omega.
+
+        Parameters
+        ----------
+        Omega : float
+            Nondimensional encounter frequency.
+
+        Returns
+        -------
+        (n_modes,) complex array
+        """
         return self.wave_shape * complex(-2.0 * self.wave_c2 * Omega, self.wave_c1)
 
     def modal_response(self, Omega: float, isolator_force: np.ndarray) -> np.ndarray:
         """Complex modal amplitudes q_n,k for harmonics k = 0..H.
 
-        ``isolator_force`` holds the complex harmonics F_k of the
-        nondimensional isolator force (k = 0..H); only k = 1 carries the wave:
-        ``q_nk = H_n(k Omega) (gamma_n W_n F_k + delta_k1 gQ_n)``.
-        Returns shape (H+1, n_modes).
+        ``q_nk = H_n(k Omega) (gamma_n W_n(x_c) F_k + delta_k1 gQ_n)``: the hull's
+        response (eq. 10b) to the isolator force and, at k = 1, the wave.
+
+        Parameters
+        ----------
+        Omega : float
+            Nondimensional encounter frequency.
+        isolator_force : (H+1,) complex array
+            Complex harmonics F_k of the nondimensional isolator force, k = 0..H
+            (``f = Re sum_k F_k e^{i k Omega T}``).
+
+        Returns
+        -------
+        (H+1, n_modes) complex array
+            q_nk, in units of the wave amplitude a.
         """
         F = np.asarray(isolator_force, dtype=complex)
         kw = np.arange(F.size) * Omega
@@ -239,15 +385,42 @@ class ShipModel:
         return self.receptance(kw) * load
 
     def hull_displacement(self, x_over_L, modal: np.ndarray) -> np.ndarray:
-        """Complex w(x)/a harmonics at positions x/L from modal amplitudes (H+1, n)."""
+        """Complex harmonics of the hull displacement w(x)/a from modal amplitudes.
+
+        Parameters
+        ----------
+        x_over_L : float or (npos,) array_like
+            Positions x / L along the hull.
+        modal : (..., n_modes) complex array
+            Modal harmonics, e.g. (H+1, n_modes) from :meth:`modal_response`, or
+            one harmonic (n_modes,).
+
+        Returns
+        -------
+        complex array
+            ``sum_n q_n W_n(x)``: shape ``modal.shape[:-1] + (npos,)`` for an array of
+            positions, ``modal.shape[:-1]`` for one position.
+        """
         W = self.modes.shape(np.asarray(x_over_L) * self.ship.length)
         return modal @ W.T if W.ndim == 2 else modal @ W
 
     def wave_load_density(self, x_over_L, Omega: float) -> np.ndarray:
         """Complex amplitude of the wave load per length, f_xi-bar = f_xi / (M Omega0^2).
 
-        Nondimensional like the paper's eq. (46a),
-        with x-bar = x / a so that integrating over x-bar gives the modal loads.
+        Nondimensional like the paper's eq. (46a), with x-bar = x / a so that
+        integrating over x-bar gives the modal loads.
+
+        Parameters
+        ----------
+        x_over_L : float or array_like
+            Positions x / L along the hull.
+        Omega : float
+            Nondimensional encounter frequency.
+
+        Returns
+        -------
+        complex array, the shape of ``x_over_L``
+            ``(k_w - rho_a omega_e^2 + i b omega_e) i a e^{-i k x} / (M Omega0^2)``.
         """
         x = np.asarray(x_over_L) * self.ship.length
         k = 2.0 * np.pi / self.wave.wavelength

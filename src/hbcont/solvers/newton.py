@@ -15,6 +15,20 @@ class NewtonResult:
 
     ``converged`` is False on an iteration budget overrun, a singular
     Jacobian or a non-finite residual; ``message`` says which.
+
+    Attributes
+    ----------
+    x : (n,) array
+        The last iterate (the solution when converged).
+    converged : bool
+    nit : int
+        Newton steps taken.
+    residual_norm : float
+        ``|R(x)|_inf`` at the last iterate.
+    message : str
+        Why the iteration stopped ("residual below ftol", "step below xtol", ...).
+    jacobian : (n, n) array or None
+        dR/dx at the last iterate.
     """
 
     x: np.ndarray
@@ -26,23 +40,40 @@ class NewtonResult:
 
 
 def newton(fun: Callable, x0, options: NewtonOptions = NewtonOptions(), residual: Callable | None = None) -> NewtonResult:
-    """Solve ``R(x) = 0``.
+    """Solve ``R(x) = 0`` by Newton–Raphson, optionally backtracking.
+
+    Each step solves ``J dx = -R``; when ``options.backtrack > 0`` and the full
+    step does not decrease ``|R|_inf`` enough (Armijo test with
+    ``options.armijo``), the step is halved up to ``options.backtrack`` times
+    (the last halving is taken even if it fails the test).
+    Converged when ``|R|_inf <= ftol``, or when a full step satisfies
+    ``|dx|_inf <= xtol (|x|_inf + xabs)``.  With ``backtrack=0`` this is the
+    paper's iteration (eq. 33).
 
     Parameters
     ----------
     fun : callable
-        ``fun(x) -> (R, dR/dx)``.
-    x0 : array
+        ``fun(x) -> (R, dR/dx)``: the residual (n,) and its Jacobian (n, n).
+    x0 : (n,) array_like
         Start value.
     options : NewtonOptions
-        Tolerances and limits.
+        Tolerances and limits (default ``NewtonOptions()``).
     residual : callable, optional
         ``residual(x) -> R`` used for backtracking; defaults to ``fun(x)[0]``.
 
     Returns
     -------
     NewtonResult
-        With the last iterate and the Jacobian evaluated there.
+        With the last iterate and the Jacobian evaluated there; a failure is
+        reported in ``converged``/``message``, never raised.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from hbcont.solvers.newton import newton
+    >>> r = newton(lambda x: (x * x - 2.0, np.diag(2.0 * x)), [1.0])
+    >>> r.converged, round(float(r.x[0]), 12)
+    (True, 1.414213562373)
     """
     res = residual or (lambda z: fun(z)[0])
     x = np.array(x0, dtype=float)

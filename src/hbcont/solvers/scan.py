@@ -63,7 +63,34 @@ def _golden_min(f, a, b, iterations):
 def scan_roots(f, grid, values=None, *, golden_iterations: int = 40) -> list:
     """Roots of ``f`` on the sorted ``grid``, each refined by Brent's method inside its grid cell.
 
-    ``values`` may hold f on the grid already.  Returns the roots sorted.
+    Sign changes between neighbouring grid values bracket one root each; an
+    interior grid minimum that stays positive (or maximum that stays negative)
+    is refined by golden-section search and, when the refined extremum has the
+    other sign, splits into two bracketed roots (a pair between two grid points).
+    The search runs in log space when the grid is positive.
+
+    Parameters
+    ----------
+    f : callable
+        ``f(t) -> float``, a scalar function.
+    grid : (n,) array_like
+        Sorted sample points (e.g. a log grid of amplitudes).
+    values : (n,) array_like, optional
+        f on the grid, if already known (saves n evaluations).
+    golden_iterations : int
+        Golden-section iterations per suspected hidden pair (default 40).
+
+    Returns
+    -------
+    list of float
+        The roots, sorted.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from hbcont.solvers.scan import scan_roots
+    >>> [round(r, 12) for r in scan_roots(np.cos, np.linspace(0.0, 5.0, 6))]
+    [1.570796326795, 4.712388980385]
     """
     grid = np.asarray(grid, dtype=float)
     v = np.array([f(t) for t in grid]) if values is None else np.asarray(values, dtype=float)
