@@ -30,12 +30,33 @@ from .zero_crossing import ZeroCrossingQuadrature
 
 
 class UniformAFT:
-    """AFT on an N-point grid.
+    """The classical alternating frequency–time scheme on an N-point grid.
 
     For a polynomial law of degree d (``law.degree``) the grid has the smallest
     N that makes the force, the Jacobian and the derivative harmonics up to 2H
     exact: N = (d + 1) H + 1 (the integrands are trigonometric polynomials of
-    degree (d + 1) H).  Other laws use the basis' grid (``minimal=False``).
+    degree (d + 1) H).  Other laws use the basis' grid (``minimal=False``), where
+    a kinked law u|u|^(e-1) converges like N^-(e+1).
+
+    Parameters
+    ----------
+    basis : HarmonicBasis
+        Supplies H and the sample grid.
+    law : ForceLaw
+        The scalar law f(u) (:mod:`hbcont.models.nonlinear`).
+    minimal : bool
+        Use the smallest exact grid for a polynomial law (default True).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from hbcont.hb.aft import UniformAFT
+    >>> from hbcont.hb.basis import HarmonicBasis
+    >>> from hbcont.models.nonlinear import Cubic
+    >>> aft = UniformAFT(HarmonicBasis(3), Cubic(1.0))     # cos^3 = 3/4 cos + 1/4 cos 3 theta
+    >>> F, J = aft.evaluate(np.array([0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0]))
+    >>> aft.basis.N, round(float(F[1]), 12), round(float(F[5]), 12)
+    (13, 0.75, 0.25)
     """
 
     def __init__(self, basis: HarmonicBasis, law, minimal: bool = True):
@@ -47,6 +68,23 @@ class UniformAFT:
         self._exact_to = (basis.N - 1 - (degree - 1) * basis.H) if degree else None
 
     def evaluate(self, x, jacobian: bool = True):
+        """Fourier coefficients of f(u(theta)) and their Jacobian.
+
+        Sampled on the grid: ``F = P f(E x)``, ``J = P diag(f'(E x)) E``.
+
+        Parameters
+        ----------
+        x : (2H+1,) array
+            Real coefficients ``[a0, a1, b1, ..., aH, bH]`` of the argument u(theta) of the law.
+        jacobian : bool
+            Also return dF/dx (default True).
+
+        Returns
+        -------
+        (F, J)
+            F (2H+1,): ``F_0 = (1/2pi) int f``, ``F_ak, F_bk = (1/pi) int f (cos, sin) k theta``;
+            J (2H+1, 2H+1): dF/dx, or None when ``jacobian`` is False.
+        """
         b = self.basis
         u = b.E @ x
         F = b.P @ self.law.force(u)
@@ -56,7 +94,27 @@ class UniformAFT:
         return F, J
 
     def derivative_harmonics(self, x, m_max: int) -> np.ndarray:
-        """Complex Fourier coefficients h_m = (1/2pi) int f'(u) e^{-i m theta}, m = 0..m_max."""
+        """Complex Fourier coefficients h_m = (1/2pi) int f'(u(theta)) e^{-i m theta} dtheta, m = 0..m_max.
+
+        The periodic coefficients of the variational equations (:mod:`hbcont.hb.variational`).
+
+        Parameters
+        ----------
+        x : (2H+1,) array
+            Real coefficients ``[a0, a1, b1, ..., aH, bH]`` of the argument u(theta) of the law.
+        m_max : int
+            Highest coefficient (2H for Hill's method).
+
+        Returns
+        -------
+        (m_max+1,) complex array
+
+        Raises
+        ------
+        ValueError
+            When the grid does not resolve coefficients up to ``m_max`` exactly
+            (N - 1 - (d - 1) H for a polynomial of degree d, N/2 otherwise).
+        """
         b = self.basis
         top = self._exact_to if self._exact_to is not None else b.N // 2
         if m_max > top:
@@ -64,7 +122,24 @@ class UniformAFT:
         return np.fft.rfft(self.law.derivative(b.E @ x))[:m_max + 1] / b.N
 
     def derivative_harmonics_many(self, X, m_max: int) -> np.ndarray:
-        """:meth:`derivative_harmonics` of every column of X (2H+1, P) at once: shape (P, m_max + 1)."""
+        """:meth:`derivative_harmonics` of every column of X at once.
+
+        Parameters
+        ----------
+        X : (2H+1, P) array
+            P coefficient vectors of the argument, one per column.
+        m_max : int
+            Highest coefficient.
+
+        Returns
+        -------
+        (P, m_max+1) complex array
+
+        Raises
+        ------
+        ValueError
+            As :meth:`derivative_harmonics`, when the grid does not resolve ``m_max``.
+        """
         b = self.basis
         top = self._exact_to if self._exact_to is not None else b.N // 2
         if m_max > top:
@@ -72,21 +147,50 @@ class UniformAFT:
         return (np.fft.rfft(self.law.derivative(b.E @ X), axis=0)[:m_max + 1] / b.N).T
 
     def evaluate_columns(self, X) -> np.ndarray:
-        """Force coefficients of every column of X (2H+1, P) at once."""
+        """Force coefficients of every column of X at once.
+
+        Parameters
+        ----------
+        X : (2H+1, P) array
+            P coefficient vectors of the argument, one per column.
+
+        Returns
+        -------
+        (2H+1, P) array
+        """
         return self.evaluate(X, jacobian=False)[0]
 
     @property
     def finite_slope(self) -> bool:
-        """The law's derivative is bounded."""
+        """The law's derivative is bounded (``law.bounded_slope``)."""
         return self.law.bounded_slope
 
     def pointwise_derivative(self, u) -> np.ndarray:
-        """f'(u) at the values u."""
+        """f'(u) at the values u.
+
+        Parameters
+        ----------
+        u : array_like
+            Values of the argument.
+
+        Returns
+        -------
+        array, the shape of ``u``
+        """
         return self.law.derivative(np.asarray(u, dtype=float))
 
 
 class LinearLaw:
-    """``f(u) = c u``: exact in coefficient space, no sampling (F = c x, J = c I)."""
+    """``f(u) = c u``: exact in coefficient space, no sampling (F = c x, J = c I).
+
+    Parameters
+    ----------
+    basis : HarmonicBasis
+        Supplies the coefficient count 2H+1.
+    law : ForceLaw
+        The scalar law f(u) (:mod:`hbcont.models.nonlinear`).
+        Only ``law.coefficient`` is used.
+    """
 
     finite_slope = True
 
@@ -96,22 +200,88 @@ class LinearLaw:
         self._J = self.coefficient * np.eye(basis.size)
 
     def evaluate(self, x, jacobian: bool = True):
+        """Fourier coefficients of f(u(theta)) and their Jacobian.
+
+        Exact: ``F = c x`` and ``J = c I``.
+
+        Parameters
+        ----------
+        x : (2H+1,) array
+            Real coefficients ``[a0, a1, b1, ..., aH, bH]`` of the argument u(theta) of the law.
+        jacobian : bool
+            Also return dF/dx (default True).
+
+        Returns
+        -------
+        (F, J)
+            F (2H+1,): ``F_0 = (1/2pi) int f``, ``F_ak, F_bk = (1/pi) int f (cos, sin) k theta``;
+            J (2H+1, 2H+1): dF/dx, or None when ``jacobian`` is False.
+        """
         return self.coefficient * np.asarray(x, dtype=float), (self._J if jacobian else None)
 
     def evaluate_columns(self, X) -> np.ndarray:
-        """Force coefficients of every column of X: c X."""
+        """Force coefficients of every column of X at once: ``c X``.
+
+        Parameters
+        ----------
+        X : (2H+1, P) array
+            P coefficient vectors of the argument, one per column.
+
+        Returns
+        -------
+        (2H+1, P) array
+        """
         return self.evaluate(X, jacobian=False)[0]
 
     def pointwise_derivative(self, u) -> np.ndarray:
-        """The constant slope c, broadcast to the shape of u."""
+        """The constant slope c, broadcast to the shape of u.
+
+        Parameters
+        ----------
+        u : array_like
+            Values of the argument.
+
+        Returns
+        -------
+        array, the shape of ``u``
+        """
         return np.full(np.shape(u), self.coefficient)
 
     def derivative_harmonics(self, x, m_max: int) -> np.ndarray:
+        """Complex Fourier coefficients h_m = (1/2pi) int f'(u(theta)) e^{-i m theta} dtheta, m = 0..m_max.
+
+        The periodic coefficients of the variational equations (:mod:`hbcont.hb.variational`).
+        For ``f = c u`` this is ``h_0 = c`` and zero otherwise.
+
+        Parameters
+        ----------
+        x : (2H+1,) array
+            Real coefficients ``[a0, a1, b1, ..., aH, bH]`` of the argument u(theta) of the law.
+        m_max : int
+            Highest coefficient (2H for Hill's method).
+
+        Returns
+        -------
+        (m_max+1,) complex array
+        """
         h = np.zeros(m_max + 1, dtype=complex)
         h[0] = self.coefficient
         return h
 
     def derivative_harmonics_many(self, X, m_max: int) -> np.ndarray:
+        """:meth:`derivative_harmonics` of every column of X at once: row after row ``[c, 0, ..., 0]``.
+
+        Parameters
+        ----------
+        X : (2H+1, P) array
+            P coefficient vectors of the argument, one per column.
+        m_max : int
+            Highest coefficient.
+
+        Returns
+        -------
+        (P, m_max+1) complex array
+        """
         h = np.zeros((np.shape(X)[1], m_max + 1), dtype=complex)
         h[:, 0] = self.coefficient
         return h
@@ -127,12 +297,34 @@ def make_quadrature(basis: HarmonicBasis, law, options: HBOptions = HBOptions())
     Parameters
     ----------
     basis : HarmonicBasis
+        H and the sample grid (N = ``options.samples(H)`` in the residuals).
     law : ForceLaw
+        The scalar law (:class:`~hbcont.models.nonlinear.PowerLaw`,
+        :class:`~hbcont.models.nonlinear.Cubic`).
     options : HBOptions
+        ``quadrature`` and the zero-crossing settings (default ``HBOptions()``).
 
     Returns
     -------
     LinearLaw, UniformAFT or ZeroCrossingQuadrature
+        All with the methods of :class:`hbcont._typing.Quadrature`.
+
+    Raises
+    ------
+    InputError
+        For an unknown ``options.quadrature``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from hbcont.hb.aft import make_quadrature
+    >>> from hbcont.hb.basis import HarmonicBasis
+    >>> from hbcont.hb.first_harmonic import power_law_lambda
+    >>> from hbcont.models.nonlinear import PowerLaw
+    >>> quad = make_quadrature(HarmonicBasis(3), PowerLaw(1.0, 0.5))
+    >>> F, _ = quad.evaluate(np.array([0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0]))
+    >>> type(quad).__name__, bool(abs(F[1] - power_law_lambda(0.5)) < 1e-12)
+    ('ZeroCrossingQuadrature', True)
     """
     method = options.quadrature
     if method == "auto" and law.degree == 1:

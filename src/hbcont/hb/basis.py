@@ -24,18 +24,44 @@ from ..options import HBOptions
 class HarmonicBasis:
     """Index maps, synthesis/analysis matrices and the derivative operator.
 
+    Parameters
+    ----------
+    H : int
+        Highest harmonic, >= 0.
+    N : int, optional
+        Number of time samples per period, >= 2H+1; 0 (default) takes
+        :meth:`hbcont.options.HBOptions.samples`: ``max(64, 8 (2H+1))``.
+
     Attributes
     ----------
     H : int
         Highest harmonic.
     N : int
-        Number of time samples per period (default :meth:`hbcont.options.HBOptions.samples`: ``max(64, 8 (2H+1))``).
+        Number of time samples per period.
     E : (N, 2H+1) array
         Synthesis: ``u(theta_j) = E @ x``.
     P : (2H+1, N) array
         Analysis (trapezoidal rule, equal to ``forward``): ``x = P @ u``.
     D : (2H+1, 2H+1) array
         Derivative d/dtheta in coefficient space: ``(a_k, b_k) -> (k b_k, -k a_k)``.
+
+    Raises
+    ------
+    InputError
+        For H that is not an integer >= 0, or N < 2H+1.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from hbcont.hb.basis import HarmonicBasis
+    >>> b = HarmonicBasis(2)                       # u = 0.5 + cos(theta) + 0.25 sin(2 theta)
+    >>> x = np.array([0.5, 1.0, 0.0, 0.0, 0.25])
+    >>> b.N, b.k
+    (64, array([0, 1, 1, 2, 2]))
+    >>> bool(np.allclose(b.forward(b.inverse(x)), x)), b.parseval(x)
+    (True, 0.78125)
+    >>> b.to_complex(x)
+    array([0.5+0.j  , 1. +0.j  , 0. -0.25j])
     """
 
     H: int
@@ -65,10 +91,12 @@ class HarmonicBasis:
 
     @property
     def size(self) -> int:
+        """Number of real coefficients, 2H+1."""
         return 2 * self.H + 1
 
     @property
     def theta(self) -> np.ndarray:
+        """The sample phases theta_j = 2 pi j / N, j = 0..N-1, shape (N,)."""
         return 2.0 * np.pi * np.arange(self.N) / self.N
 
     @property
@@ -77,7 +105,18 @@ class HarmonicBasis:
         return np.concatenate([[0], np.repeat(np.arange(1, self.H + 1), 2)])
 
     def synthesis(self, theta) -> np.ndarray:
-        """Basis functions [1, cos k theta, sin k theta] at arbitrary phases, shape (len, 2H+1)."""
+        """Basis functions [1, cos theta, sin theta, ..., cos H theta, sin H theta] at arbitrary phases.
+
+        Parameters
+        ----------
+        theta : float or array_like
+            Phases theta = Omega T [rad].
+
+        Returns
+        -------
+        array of shape ``theta.shape + (2H+1,)``
+            ``synthesis(theta) @ x`` is u(theta).
+        """
         theta = np.asarray(theta, dtype=float)
         out = np.empty(theta.shape + (self.size,))
         out[..., 0] = 1.0
@@ -90,7 +129,20 @@ class HarmonicBasis:
         return self.forward(np.eye(N))
 
     def forward(self, u: np.ndarray) -> np.ndarray:
-        """Samples (N, ...) -> coefficients (2H+1, ...) by numpy.fft.rfft."""
+        """Samples -> real coefficients by ``numpy.fft.rfft`` (the analysis of the AFT).
+
+        The trapezoidal rule on the grid; with N = 2H the Nyquist cosine is counted once.
+
+        Parameters
+        ----------
+        u : (N, ...) array
+            Samples at the phases :attr:`theta` (any trailing shape).
+
+        Returns
+        -------
+        (2H+1, ...) array
+            ``[a0, a1, b1, ..., aH, bH]`` along the first axis.
+        """
         u = np.asarray(u, dtype=float)
         c = np.fft.rfft(u, axis=0) / self.N
         out = np.empty((self.size,) + u.shape[1:])
@@ -103,7 +155,18 @@ class HarmonicBasis:
         return out
 
     def inverse(self, x: np.ndarray) -> np.ndarray:
-        """Coefficients (2H+1, ...) -> samples (N, ...) by numpy.fft.irfft."""
+        """Real coefficients -> samples by ``numpy.fft.irfft`` (the synthesis of the AFT).
+
+        Parameters
+        ----------
+        x : (2H+1, ...) array
+            Real coefficients along the first axis.
+
+        Returns
+        -------
+        (N, ...) array
+            u at the phases :attr:`theta`.
+        """
         x = np.asarray(x, dtype=float)
         c = np.zeros((self.N // 2 + 1,) + x.shape[1:], dtype=complex)
         c[0] = x[0]
@@ -112,13 +175,32 @@ class HarmonicBasis:
 
     @staticmethod
     def to_complex(x: np.ndarray) -> np.ndarray:
-        """Real coefficients (2H+1, ...) -> complex harmonics U_k (H+1, ...)."""
+        """Real coefficients -> complex harmonics ``U_0 = a0, U_k = a_k - i b_k``.
+
+        Parameters
+        ----------
+        x : (2H+1, ...) array
+
+        Returns
+        -------
+        (H+1, ...) complex array
+            With ``u = Re sum_k U_k e^{i k theta}``.
+        """
         x = np.asarray(x)
         return np.concatenate([x[:1].astype(complex), x[1::2] - 1j * x[2::2]])
 
     @staticmethod
     def from_complex(U: np.ndarray) -> np.ndarray:
-        """Complex harmonics U_k (H+1, ...) -> real coefficients; Im U_0 is dropped."""
+        """Complex harmonics -> real coefficients (inverse of :meth:`to_complex`); Im U_0 is dropped.
+
+        Parameters
+        ----------
+        U : (H+1, ...) complex array
+
+        Returns
+        -------
+        (2H+1, ...) array
+        """
         U = np.asarray(U)
         H = U.shape[0] - 1
         out = np.empty((2 * H + 1,) + U.shape[1:])
@@ -129,10 +211,19 @@ class HarmonicBasis:
 
     @staticmethod
     def complex_operator(Z: np.ndarray) -> np.ndarray:
-        """Real (2H+1)x(2H+1) matrix of multiplying harmonic k by the complex Z_k (H+1,).
+        """Real (2H+1) x (2H+1) matrix of multiplying harmonic k by the complex Z_k.
 
         ``U_k -> Z_k U_k`` acts on ``(a_k, b_k)`` as ``[[Re Z, Im Z], [-Im Z, Re Z]]``;
         the k = 0 entry uses Re Z_0 only.
+
+        Parameters
+        ----------
+        Z : (H+1,) complex array
+            One factor per harmonic (e.g. a receptance at k Omega).
+
+        Returns
+        -------
+        (2H+1, 2H+1) array
         """
         Z = np.asarray(Z, dtype=complex)
         H = Z.size - 1
@@ -146,6 +237,16 @@ class HarmonicBasis:
         return M
 
     def parseval(self, x: np.ndarray) -> float:
-        """Mean square <u^2> = a0^2 + 1/2 sum (a_k^2 + b_k^2)."""
+        """Mean square <u^2> = a0^2 + 1/2 sum_k (a_k^2 + b_k^2) over one period.
+
+        Parameters
+        ----------
+        x : (2H+1,) array
+            Real coefficients of u.
+
+        Returns
+        -------
+        float
+        """
         x = np.asarray(x)
         return float(x[0] ** 2 + 0.5 * np.sum(x[1:] ** 2))

@@ -36,7 +36,25 @@ def harmonic_balance(model, harmonics: int, options: HBOptions = HBOptions()):
 
 
 def harmonic_balance_for_size(model, size: int):
-    """The residual of ``model`` whose unknown vector has ``size`` entries (H = (size/m - 1)/2)."""
+    """The residual of ``model`` whose unknown vector has ``size`` entries.
+
+    Parameters
+    ----------
+    model : ShipModel or MDOFModel
+    size : int
+        Length of the unknown vector: m (2H+1) for m analysed coordinates
+        (m = 1 for the ship), so H = (size/m - 1)/2.
+
+    Returns
+    -------
+    ShipHarmonicBalance or MDOFHarmonicBalance
+        With the default :class:`~hbcont.options.HBOptions`.
+
+    Raises
+    ------
+    InputError
+        When ``size`` is not m (2H+1) with H >= 1, or for another model type.
+    """
     m = model.coordinates()[0].shape[0] if isinstance(model, MDOFModel) else 1
     nb = size // m if m else 0
     check("x_hb", (size,), m > 0 and size == m * nb and nb >= 3 and nb % 2 == 1,

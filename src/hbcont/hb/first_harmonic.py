@@ -31,10 +31,25 @@ I2 = np.array([[0.0, 1.0], [1.0, 0.0]])
 
 
 def power_law_lambda(e: float) -> float:
-    """lambda_e of eq. (18): first Fourier coefficient of ``c|c|^(e-1)``, c = cos.
+    """lambda_e of eq. (18): the first Fourier coefficient of ``c|c|^(e-1)``, c = cos.
 
     ``(1/pi) int_0^{2pi} |cos t|^(e+1) dt = (2/sqrt(pi)) Gamma(e/2+1)/Gamma(e/2+3/2)``;
     equals 1 at e = 1 and 3/4 at e = 3.
+
+    Parameters
+    ----------
+    e : float
+        The exponent (p or q), > 0.
+
+    Returns
+    -------
+    float
+
+    Examples
+    --------
+    >>> from hbcont.hb.first_harmonic import power_law_lambda
+    >>> round(power_law_lambda(1.0), 12), round(power_law_lambda(3.0), 12)
+    (1.0, 0.75)
     """
     return float(2.0 / np.sqrt(np.pi) * np.exp(gammaln(e / 2.0 + 1.0) - gammaln(e / 2.0 + 1.5)))
 
@@ -44,8 +59,22 @@ class PaperFirstHarmonic:
 
     Unknowns ``X = (X1, X2) = (Delta1 cos phi, Delta1 sin phi)`` (eq. 23f); in
     hbcont's real harmonic coefficients (``Delta = a1 cos + b1 sin``) this is
-    ``a1 = X1, b1 = -X2``.  Satisfies the residual protocol used by the
-    solvers: :meth:`residual`, :meth:`linearize`, :meth:`initial_guess`.
+    ``a1 = X1, b1 = -X2``.  Implements :class:`hbcont._typing.HarmonicBalance`
+    with the paper's 2x2 matrices, so that it is an independent cross-check of
+    :class:`~hbcont.hb.ship_residual.ShipHarmonicBalance` at H = 1.
+
+    Parameters
+    ----------
+    model : ShipModel
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from hbcont.hb.first_harmonic import PaperFirstHarmonic
+    >>> from hbcont.models.ship import IsolatorParameters, ShipModel
+    >>> paper = PaperFirstHarmonic(ShipModel.from_parameters(isolator=IsolatorParameters(q=2.0)))
+    >>> [round(float(np.hypot(*X)), 4) for X in paper.all_solutions(0.5)]   # three coexisting amplitudes Delta1
+    [0.0299, 0.2659, 0.3176]
     """
 
     n_unknowns = 2
@@ -114,13 +143,42 @@ class PaperFirstHarmonic:
 
     # ------------------------------------------------------------ protocol
     def residual(self, X, Omega):
+        """The residual ``f(Delta1, Omega) X - F(Omega)`` of eq. (25).
+
+        Parameters
+        ----------
+        X : (2,) array
+            ``X = (Delta1 cos phi, Delta1 sin phi)`` (eq. 23f), in units of the wave amplitude a.
+        Omega : float
+            Nondimensional encounter frequency omega_e / Omega0.
+
+        Returns
+        -------
+        (2,) array
+        """
         X = np.asarray(X, dtype=float)
         self.nfev += 1
         D, f, _, F, _, _, _ = self._parts(X, Omega)
         return f @ X - F
 
     def linearize(self, X, Omega, need_lambda: bool = True):
-        """Residual, Newton matrix of eq. (33), and dR/dOmega."""
+        """Residual, Newton matrix of eq. (33), and dR/dOmega.
+
+        Parameters
+        ----------
+        X : (2,) array
+            ``X = (Delta1 cos phi, Delta1 sin phi)`` (eq. 23f), in units of the wave amplitude a.
+        Omega : float
+            Nondimensional encounter frequency omega_e / Omega0.
+        need_lambda : bool
+            Also compute dR/dOmega (default True).
+
+        Returns
+        -------
+        (R, J, dR)
+            R (2,), ``J = f + (df/dDelta1 X) X^T / Delta1`` (2, 2) and dR/dOmega (2,)
+            (None when ``need_lambda`` is False).
+        """
         X = np.asarray(X, dtype=float)
         self.nfev += 1
         D, f, df_dD, F, dF, df_dW, _ = self._parts(X, Omega)
@@ -136,6 +194,16 @@ class PaperFirstHarmonic:
         Delta1^(p-1) are infinite for q < 1 or p < 1 and the 1/Delta1 of eq. (33)
         is undefined; the linear solution (p = q = 1 with the same eta) is a
         start that is finite for every exponent.
+
+        Parameters
+        ----------
+        Omega : float
+            Nondimensional encounter frequency omega_e / Omega0.
+
+        Returns
+        -------
+        (2,) array
+            X of the linear model.
         """
         m = self.model
         Ainv, _ = self._A_inv(Omega)
@@ -152,6 +220,18 @@ class PaperFirstHarmonic:
 
         For a trial amplitude D eq. (25) is linear in X; the solutions of the
         first-harmonic problem are exactly the roots of g.  Vectorised over D.
+
+        Parameters
+        ----------
+        D : (nd,) array_like
+            Trial amplitudes Delta1 > 0.
+        Omega : float
+            Nondimensional encounter frequency omega_e / Omega0.
+
+        Returns
+        -------
+        (g, X)
+            g (nd,) and the solutions X (nd, 2) of the linear problem at each D.
         """
         m, lq, lp = self.model, self.lam_q, self.lam_p
         D = np.asarray(D, dtype=float)
@@ -174,8 +254,22 @@ class PaperFirstHarmonic:
 
         Roots of :meth:`consistency` bracketed on a log grid (with the pair
         detection of :func:`hbcont.solvers.scan.scan_roots`) and refined by
-        bisection; returns X vectors sorted by amplitude.  An independent
-        way to count solutions (and so to check folds) at H = 1.
+        Brent's method; an independent way to count solutions (and so to check
+        folds) at H = 1.
+
+        Parameters
+        ----------
+        Omega : float
+            Nondimensional encounter frequency omega_e / Omega0.
+        d_min, d_max : float
+            The amplitude window (defaults 1e-10 and 1e3, in units of a).
+        per_decade : int
+            Grid points per decade of amplitude (default 100).
+
+        Returns
+        -------
+        list of (2,) arrays
+            The solutions X, sorted by amplitude.
         """
         from ..solvers.scan import scan_roots
 
@@ -185,7 +279,17 @@ class PaperFirstHarmonic:
         return [self.consistency(np.array([D]), Omega)[1][0] for D in roots]
 
     def candidate_starts(self, Omega):
-        """Start values for a fresh solve: the linear response and every exact solution."""
+        """Start values for a fresh solve: the linear response and every exact solution.
+
+        Parameters
+        ----------
+        Omega : float
+            Nondimensional encounter frequency omega_e / Omega0.
+
+        Yields
+        ------
+        (2,) array
+        """
         yield self.initial_guess(Omega)
         yield from self.all_solutions(Omega)
 
@@ -193,8 +297,20 @@ class PaperFirstHarmonic:
     def to_harmonics(self, X, Omega):
         """Complex first harmonics (Delta_1, F_1) of relative displacement and force.
 
-        ``Delta_1 = X1 + i X2``; ``F_1 = (lambda_q D^(q-1) + 2 i eta lambda_p Omega^p D^(p-1)) Delta_1``.
-        Returned as arrays over k = 0, 1 (the k = 0 entries are zero, eq. 18a).
+        ``Delta_1 = X1 + i X2``; ``F_1 = (lambda_q D^(q-1) + 2 i eta lambda_p Omega^p D^(p-1)) Delta_1``
+        (eqs. 16–18).
+
+        Parameters
+        ----------
+        X : (2,) array
+            ``X = (Delta1 cos phi, Delta1 sin phi)`` (eq. 23f), in units of the wave amplitude a.
+        Omega : float
+            Nondimensional encounter frequency omega_e / Omega0.
+
+        Returns
+        -------
+        (delta, force)
+            Two (2,) complex arrays over k = 0, 1 (the k = 0 entries are zero, eq. 18a).
         """
         m = self.model
         D = float(np.hypot(X[0], X[1]))
@@ -203,15 +319,48 @@ class PaperFirstHarmonic:
         return np.array([0.0, d1]), np.array([0.0, F1])
 
     def from_coefficients(self, c):
-        """Inverse of :meth:`coefficients`."""
+        """Inverse of :meth:`coefficients`: ``X = (a1, -b1)``.
+
+        Parameters
+        ----------
+        c : (3,) array
+            ``[a0, a1, b1]`` of Delta.
+
+        Returns
+        -------
+        (2,) array
+        """
         return np.array([c[1], -c[2]], dtype=float)
 
     def coefficients(self, X):
-        """hbcont ordering ``[a0, a1, b1]`` of the relative displacement Delta."""
+        """hbcont ordering ``[a0, a1, b1]`` of the relative displacement Delta.
+
+        Parameters
+        ----------
+        X : (2,) array
+            ``X = (Delta1 cos phi, Delta1 sin phi)`` (eq. 23f), in units of the wave amplitude a.
+
+        Returns
+        -------
+        (3,) array
+            ``[0, X1, -X2]``.
+        """
         return np.array([0.0, X[0], -X[1]])
 
     def modal_coordinates(self, X, Omega):
-        """(q_n1, q_n2) of eq. (39): ``Q_n = A_n^{-1} (F_n - B_n X)``, shape (n, 2)."""
+        """(q_n1, q_n2) of eq. (39): ``Q_n = A_n^{-1} (F_n - B_n X)``.
+
+        Parameters
+        ----------
+        X : (2,) array
+            ``X = (Delta1 cos phi, Delta1 sin phi)`` (eq. 23f), in units of the wave amplitude a.
+        Omega : float
+            Nondimensional encounter frequency omega_e / Omega0.
+
+        Returns
+        -------
+        (n_modes, 2) array
+        """
         m = self.model
         D = float(np.hypot(X[0], X[1]))
         Ainv, _ = self._A_inv(Omega)
@@ -222,7 +371,19 @@ class PaperFirstHarmonic:
         return np.einsum("nij,nj->ni", Ainv, Fn - B @ X)
 
     def linear_response(self, X, Omega):
-        """Complex harmonics of the hull's modal coordinates, (2, n_modes) (k = 0, 1)."""
+        """Complex harmonics of the hull's modal coordinates (k = 0, 1).
+
+        Parameters
+        ----------
+        X : (2,) array
+            ``X = (Delta1 cos phi, Delta1 sin phi)`` (eq. 23f), in units of the wave amplitude a.
+        Omega : float
+            Nondimensional encounter frequency omega_e / Omega0.
+
+        Returns
+        -------
+        (2, n_modes) complex array
+        """
         _, force = self.to_harmonics(X, Omega)
         return self.model.modal_response(Omega, force)
 
@@ -233,11 +394,39 @@ class PaperFirstHarmonic:
         The closed form describes the same one-harmonic orbit as
         :class:`~hbcont.hb.ship_residual.ShipHarmonicBalance` at H = 1, whose variational
         system (and so Hill's method) applies unchanged.
+
+        Parameters
+        ----------
+        X : (2,) array
+            ``X = (Delta1 cos phi, Delta1 sin phi)`` (eq. 23f), in units of the wave amplitude a.
+        Omega : float
+            Nondimensional encounter frequency omega_e / Omega0.
+        m_max : int, optional
+            Highest Fourier coefficient kept (default 2).
+        mode_cutoff : float, optional
+            As for :meth:`hbcont.hb.ship_residual.ShipHarmonicBalance.variational_system`.
+
+        Returns
+        -------
+        PeriodicLinearSystem
         """
         return self._general().system(self.coefficients(X), Omega, m_max, mode_cutoff)
 
     def variational_systems(self, Xs, Omegas, m_max: int | None = None, mode_cutoff: float | None = None) -> list:
-        """:meth:`variational_system` of many orbits."""
+        """:meth:`variational_system` of many orbits.
+
+        Parameters
+        ----------
+        Xs : sequence of (2,) arrays
+        Omegas : sequence of float
+        m_max : int, optional
+        mode_cutoff : float, optional
+            As for :meth:`variational_system`.
+
+        Returns
+        -------
+        list of PeriodicLinearSystem
+        """
         return [self.variational_system(X, w, m_max, mode_cutoff) for X, w in zip(Xs, Omegas)]
 
     def _general(self) -> ShipVariational:
@@ -251,10 +440,34 @@ class PaperFirstHarmonic:
         return self._hb
 
     def grazing(self, X, Omega) -> list:
-        """The closed form integrates the laws exactly (eq. 18): no grazing points (empty)."""
+        """The closed form integrates the laws exactly (eq. 18): no grazing points.
+
+        Parameters
+        ----------
+        X : (2,) array
+        Omega : float
+
+        Returns
+        -------
+        list
+            Always empty.
+        """
         return []
 
     def absorbed_power(self, X, Omega):
-        """<P_a> = eta lambda_p (Delta1 Omega)^(p+1), eq. (57)."""
+        """The power absorbed by the isolator, ``<P_a> = eta lambda_p (Delta1 Omega)^(p+1)`` (eq. 57).
+
+        Parameters
+        ----------
+        X : (2,) array
+            ``X = (Delta1 cos phi, Delta1 sin phi)`` (eq. 23f), in units of the wave amplitude a.
+        Omega : float
+            Nondimensional encounter frequency omega_e / Omega0.
+
+        Returns
+        -------
+        float
+            In units of M a^2 Omega0^3 (:attr:`~hbcont.models.ship.ShipModel.power_scale`).
+        """
         D = float(np.hypot(X[0], X[1]))
         return self.model.eta * self.lam_p * (D * Omega) ** (self.model.p + 1.0)

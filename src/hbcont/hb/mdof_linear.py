@@ -24,6 +24,21 @@ def apply_harmonic(G: np.ndarray, V: np.ndarray, m: int, nb: int) -> np.ndarray:
     V has m * nb rows (coordinate-major, nb = 2H+1) and any number of columns.
     With U_k = a_k - i b_k, the product W_k = G_k U_k gives
     (a, b) -> (Re G a + Im G b, -Im G a + Re G b) row-blockwise.
+
+    Parameters
+    ----------
+    G : (H+1, m, m) complex array
+        One matrix per harmonic (e.g. G_k = Cd H_k Cd^T).
+    V : (m nb,) or (m nb, P) array
+        Real coefficient rows.
+    m : int
+        Number of coordinates.
+    nb : int
+        Coefficients per coordinate, 2H+1.
+
+    Returns
+    -------
+    array, the shape of ``V``
     """
     if m == 1:
         g = G[:, 0, 0]
@@ -97,7 +112,17 @@ class CondensedReceptance:
             self._S[i * b.size + swap[i], 2 * kk[i] + 1] += sign[i]
 
     def receptance(self, w):
-        """Receptance matrices (K - w^2 M + i w C)^-1 for an array of frequencies, (len, n, n)."""
+        """Receptance matrices (K - w^2 M + i w C)^-1 for an array of frequencies.
+
+        Parameters
+        ----------
+        w : float or (len,) array_like
+            Frequencies (the model's units).
+
+        Returns
+        -------
+        (len, ndof, ndof) complex array
+        """
         md = self.model
         w = np.atleast_1d(np.asarray(w, dtype=float))
         Z = md.K[None] - (w * w)[:, None, None] * md.M[None] + 1j * w[:, None, None] * md.C[None]
@@ -106,7 +131,20 @@ class CondensedReceptance:
         return np.linalg.inv(Z)
 
     def at(self, Omega):
-        """Per-Omega pieces: G_k, dG_k/dOmega (complex (H+1, m, m)), forcing response e, de/dOmega."""
+        """Per-Omega pieces of the linear part (cached for the last Omega).
+
+        Parameters
+        ----------
+        Omega : float
+            Forcing frequency.
+
+        Returns
+        -------
+        (G, dG, e, de, Hk)
+            G_k = Cd H_k Cd^T and dG_k/dOmega, (H+1, m, m) complex; the forcing
+            response e = Cd H_1 f on the element coordinates and de/dOmega, as real
+            coefficient vectors (m (2H+1),); the receptances H_k, (H+1, ndof, ndof).
+        """
         if self._cache_omega == Omega:
             return self._cache
         md, Cd = self.model, self.Cd
@@ -145,11 +183,22 @@ class CondensedReceptance:
         """One element coordinate (m = 1): the real (2H+1) x (2H+1) matrices of x -> G x and d/dOmega.
 
         G_k = c^T H_k c acts on (a_k, b_k) as the complex multiplication by G_k,
-        i.e. ``Gm = S [Re G_0, Im G_0, Re G_1, ...]`` with a constant 0/+-1 matrix S;
-        returns ``(Gm, dGm, e, de)`` with the forcing response e (cached per Omega).
+        i.e. ``Gm = S [Re G_0, Im G_0, Re G_1, ...]`` with a constant 0/+-1 matrix S.
         For one DOF, ``G_k = c^2 / (K - (k Omega)^2 M + i k Omega C)`` is computed
         harmonic by harmonic in Python complex arithmetic up to H = SCALAR_LOOP_MAX_H (cheaper than
-        numpy calls on arrays of H + 1 numbers), with numpy beyond.
+        numpy calls on arrays of H + 1 numbers), with numpy beyond.  Cached per Omega.
+
+        Parameters
+        ----------
+        Omega : float
+            Forcing frequency.
+
+        Returns
+        -------
+        (Gm, dGm, e, de)
+            The two real matrices (2H+1, 2H+1) and the forcing response e with its
+            Omega-derivative (2H+1,).  An undamped resonance gives non-finite entries
+            (left to the solver to reject).
         """
         if self._op_omega == Omega:
             return self._op

@@ -29,7 +29,9 @@ from .variational import PeriodicLinearSystem
 
 
 class MDOFHarmonicBalance:
-    """Residual ``R(x, Omega)`` with analytic ``dR/dx`` and ``dR/dOmega`` (see the module docstring).
+    """Residual ``R(x, Omega)`` of an MDOF model condensed onto its element coordinates (see the module docstring).
+
+    Analytic ``dR/dx`` and ``dR/dOmega``; implements :class:`hbcont._typing.HarmonicBalance`.
 
     Parameters
     ----------
@@ -38,6 +40,29 @@ class MDOFHarmonicBalance:
         H >= 1.
     options : HBOptions
         Sample grid, quadratures, amplitude scan of the fresh starts, grazing diagnostic.
+
+    Attributes
+    ----------
+    Cd : (m, ndof) array
+        The distinct element directions (:meth:`MDOFModel.coordinates`).
+    m, nb : int
+        Number of element coordinates and 2H+1.
+    n_unknowns : int
+        m (2H+1).
+    linear : CondensedReceptance
+        The linear part.
+    nfev : int
+        Residual and linearisation calls so far.
+
+    Examples
+    --------
+    >>> from hbcont.hb.mdof_residual import MDOFHarmonicBalance
+    >>> from hbcont.models.mdof import duffing
+    >>> from hbcont.solvers.newton import newton
+    >>> hb = MDOFHarmonicBalance(duffing(), 3)
+    >>> x = newton(lambda z: hb.linearize(z, 1.5, False)[:2], hb.initial_guess(1.5)).x
+    >>> hb.n_unknowns, round(float(abs(hb.to_harmonics(x, 1.5)[0][0, 1])), 6)
+    (7, 0.248969)
     """
 
     def __init__(self, model: MDOFModel, harmonics: int, *, options: HBOptions = HBOptions()):
@@ -61,7 +86,17 @@ class MDOFHarmonicBalance:
         self.nfev = 0
 
     def receptance(self, w):
-        """Receptance matrices (K - w^2 M + i w C)^-1 for an array of frequencies, (len, n, n)."""
+        """Receptance matrices (K - w^2 M + i w C)^-1 for an array of frequencies.
+
+        Parameters
+        ----------
+        w : float or (len,) array_like
+            Frequencies (the model's units; k Omega for harmonic k).
+
+        Returns
+        -------
+        (len, ndof, ndof) complex array
+        """
         return self.linear.receptance(w)
 
     def _linear(self, Omega):
@@ -71,7 +106,24 @@ class MDOFHarmonicBalance:
         return self.linear.operator(Omega)
 
     def force(self, x, Omega, jacobian: bool = True):
-        """Element-force coefficients F (m (2H+1)), block-diagonal dF/dx, dF/dOmega."""
+        """Coefficients of the element forces F(u) and their derivatives.
+
+        Parameters
+        ----------
+        x : (m (2H+1),) array
+            Real coefficients ``[a0, a1, b1, ..., aH, bH]`` of each element coordinate, coordinate after coordinate.
+        Omega : float
+            Forcing frequency Omega [rad per unit of the model's time].  Velocity elements act on Omega du/dtheta.
+        jacobian : bool
+            Also return the derivatives (default True).
+
+        Returns
+        -------
+        (F, J, dF)
+            F (m (2H+1),) the summed force coefficients per coordinate, J = dF/dx
+            (block diagonal, one (2H+1) block per coordinate) and dF = dF/dOmega; J
+            and dF are None when ``jacobian`` is False.
+        """
         b = self.basis
         nb = self.nb
         x = np.asarray(x, dtype=float)
@@ -108,6 +160,19 @@ class MDOFHarmonicBalance:
 
     # ------------------------------------------------------------ protocol
     def residual(self, x, Omega):
+        """The harmonic-balance residual R(x, Omega), ``R_k = U_k - delta_k1 Cd H_1 f + G_k F_k(U)``.
+
+        Parameters
+        ----------
+        x : (m (2H+1),) array
+            Real coefficients ``[a0, a1, b1, ..., aH, bH]`` of each element coordinate, coordinate after coordinate.
+        Omega : float
+            Forcing frequency Omega [rad per unit of the model's time].
+
+        Returns
+        -------
+        array, the shape of ``x``
+        """
         self.nfev += 1
         F, _, _ = self.force(x, Omega, jacobian=False)
         if self.m == 1:
@@ -117,6 +182,25 @@ class MDOFHarmonicBalance:
         return np.asarray(x, dtype=float) - e + apply_harmonic(G, F, self.m, self.nb)
 
     def linearize(self, x, Omega, need_lambda: bool = True):
+        """``(R, dR/dx, dR/dOmega)`` at (x, Omega), all analytic.
+
+        For one element coordinate (m = 1) the linear part is two small real matrices per Omega.
+
+        Parameters
+        ----------
+        x : (m (2H+1),) array
+            Real coefficients ``[a0, a1, b1, ..., aH, bH]`` of each element coordinate, coordinate after coordinate.
+        Omega : float
+            Forcing frequency Omega [rad per unit of the model's time].
+        need_lambda : bool
+            Also compute dR/dOmega (default True).
+
+        Returns
+        -------
+        (R, J, dR)
+            R (n,), J = dR/dx (n, n) and dR = dR/dOmega (n,), or None when
+            ``need_lambda`` is False; n = ``n_unknowns``.
+        """
         self.nfev += 1
         x = np.asarray(x, dtype=float)
         F, JF, dF = self.force(x, Omega)
@@ -140,7 +224,18 @@ class MDOFHarmonicBalance:
         return r, J, dr
 
     def initial_guess(self, Omega):
-        """The response of the linear part alone (nonlinear elements removed)."""
+        """The response of the linear part alone (nonlinear elements removed).
+
+        Parameters
+        ----------
+        Omega : float
+            Forcing frequency Omega [rad per unit of the model's time].
+
+        Returns
+        -------
+        (m (2H+1),) array
+            ``Cd H_1 f`` in the first harmonic of each coordinate, zero elsewhere.
+        """
         return self._linear(Omega)[2].copy()
 
     def candidate_starts(self, Omega):
@@ -150,10 +245,20 @@ class MDOFHarmonicBalance:
         For a trial amplitude A the first harmonic of the element force is
         N(A) A (a describing function, computed by the quadrature), so the
         condensed first-harmonic equation is linear in U: U = u_f / (1 + G_1 N(A));
-        the solutions are the roots of |U(A)| - A on a log grid of A.  A generator:
-        the scan runs only if the linear start is not enough.  The grid has
-        ``options.scan_per_decade`` points per decade over ``options.scan_decades``
-        decades, a third of them below the linear response.
+        the solutions are the roots of |U(A)| - A on a log grid of A
+        (:func:`~hbcont.solvers.scan.scan_roots`).  A generator: the scan runs only if
+        the linear start is not enough.  The grid has ``options.scan_per_decade``
+        points per decade over ``options.scan_decades`` decades, a third of them
+        below the linear response.
+
+        Parameters
+        ----------
+        Omega : float
+            Forcing frequency Omega [rad per unit of the model's time].
+
+        Yields
+        ------
+        (m (2H+1),) array
         """
         yield self.initial_guess(Omega)
         if self.m != 1 or self.harmonics < 1:
@@ -212,10 +317,24 @@ class MDOFHarmonicBalance:
         return A0, np.array(Bs).reshape(-1, 2 * n), np.array(Rs).reshape(-1, 2 * n), which
 
     def variational_system(self, x, Omega, m_max: int | None = None, mode_cutoff: float | None = None):
-        """Linearised equations of motion about the orbit x; state ``[y, y']``.
+        """The linearised equations of motion about the orbit x (for Hill's method and the monodromy).
 
-        ``mode_cutoff`` is accepted for the common protocol and ignored: every DOF of
-        the model is a state (reduce the model first to shrink the stability problem).
+        Parameters
+        ----------
+        x : (m (2H+1),) array
+            Real coefficients ``[a0, a1, b1, ..., aH, bH]`` of each element coordinate, coordinate after coordinate.
+        Omega : float
+            Forcing frequency Omega [rad per unit of the model's time].
+        m_max : int, optional
+            Highest Fourier coefficient of the periodic coefficients kept (default 2H).
+        mode_cutoff : float, optional
+            Accepted for the common protocol and ignored: every DOF of the model is a
+            state (reduce the model first to shrink the stability problem).
+
+        Returns
+        -------
+        PeriodicLinearSystem
+            ``s' = A(t) s`` with state ``[y, y']`` (every DOF of the model); period 2 pi / Omega.
         """
         b = self.basis
         m_max = 2 * self.harmonics if m_max is None else m_max
@@ -247,7 +366,23 @@ class MDOFHarmonicBalance:
         return exact
 
     def variational_systems(self, xs, Omegas, m_max: int | None = None, mode_cutoff: float | None = None) -> list:
-        """:meth:`variational_system` of many orbits, the derivative harmonics computed for all at once."""
+        """:meth:`variational_system` of many orbits, the derivative harmonics computed for all at once.
+
+        Parameters
+        ----------
+        xs : sequence of (m (2H+1),) array
+        Omegas : sequence of float
+            Forcing frequency Omega [rad per unit of the model's time].
+        m_max : int, optional
+            Highest Fourier coefficient kept (default 2H).
+        mode_cutoff : float, optional
+            As for :meth:`variational_system`.
+
+        Returns
+        -------
+        list of PeriodicLinearSystem
+            One per orbit, in order.
+        """
         b = self.basis
         m_max = 2 * self.harmonics if m_max is None else m_max
         A0, B, R, which = self._var
@@ -266,8 +401,22 @@ class MDOFHarmonicBalance:
                 for p in range(len(Om))]
 
     def grazing(self, x, Omega) -> list:
-        """Descriptions of the elements with an unbounded slope (power laws, exponent < 1) whose signal
-        grazes zero at x (margin below ``options.grazing_threshold``)."""
+        """Descriptions of the elements with an unbounded slope (exponent < 1) whose signal grazes zero at x.
+
+        The margin is :func:`~hbcont.hb.signals.grazing_margin`, compared with ``options.grazing_threshold``.
+
+        Parameters
+        ----------
+        x : (m (2H+1),) array
+            Real coefficients ``[a0, a1, b1, ..., aH, bH]`` of each element coordinate, coordinate after coordinate.
+        Omega : float
+            Forcing frequency Omega [rad per unit of the model's time].
+
+        Returns
+        -------
+        list of str
+            One sentence fragment per grazing element; empty when none grazes.
+        """
         b = self.basis
         threshold = self.options.grazing_threshold
         xs = np.asarray(x, dtype=float).reshape(self.m, self.nb)
@@ -285,7 +434,20 @@ class MDOFHarmonicBalance:
 
     # ------------------------------------------------------------ results
     def to_harmonics(self, x, Omega):
-        """Complex harmonics of the element coordinates and forces, each (m, H+1)."""
+        """Complex harmonics of the element coordinates and of their forces.
+
+        Parameters
+        ----------
+        x : (m (2H+1),) array
+            Real coefficients ``[a0, a1, b1, ..., aH, bH]`` of each element coordinate, coordinate after coordinate.
+        Omega : float
+            Forcing frequency Omega [rad per unit of the model's time].
+
+        Returns
+        -------
+        (U, F)
+            Two (m, H+1) complex arrays.
+        """
         F, _, _ = self.force(x, Omega, jacobian=False)
         nb = self.nb
         U = HarmonicBasis.to_complex(np.asarray(x).reshape(self.m, nb).T).T
@@ -293,7 +455,19 @@ class MDOFHarmonicBalance:
         return U, Fc
 
     def linear_response(self, x, Omega):
-        """Complex harmonics of every DOF, (H+1, ndof)."""
+        """Complex harmonics of every DOF, ``y_k = H_k (delta_k1 f - Cd^T F_k)``.
+
+        Parameters
+        ----------
+        x : (m (2H+1),) array
+            Real coefficients ``[a0, a1, b1, ..., aH, bH]`` of each element coordinate, coordinate after coordinate.
+        Omega : float
+            Forcing frequency Omega [rad per unit of the model's time].
+
+        Returns
+        -------
+        (H+1, ndof) complex array
+        """
         _, _, _, _, Hk = self._linear(Omega)
         _, Fc = self.to_harmonics(x, Omega)
         load = -(self.Cd.T @ Fc).T                                   # (H+1, n)
@@ -302,7 +476,29 @@ class MDOFHarmonicBalance:
         return np.einsum("kij,kj->ki", Hk, load)
 
     def coefficients(self, x):
+        """The stored coefficients of a solution: x itself.
+
+        Parameters
+        ----------
+        x : (m (2H+1),) array
+            Real coefficients ``[a0, a1, b1, ..., aH, bH]`` of each element coordinate, coordinate after coordinate.
+
+        Returns
+        -------
+        (m (2H+1),) array
+        """
         return np.asarray(x, dtype=float)
 
     def from_coefficients(self, c):
+        """Inverse of :meth:`coefficients` (the identity).
+
+        Parameters
+        ----------
+        c : (m (2H+1),) array
+            Stored coefficients.
+
+        Returns
+        -------
+        (m (2H+1),) array
+        """
         return np.asarray(c, dtype=float)

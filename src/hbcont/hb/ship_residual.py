@@ -32,7 +32,11 @@ from .ship_variational import ShipVariational
 
 
 class ShipHarmonicBalance:
-    """Residual ``R(x, Omega)`` with analytic ``dR/dx`` and ``dR/dOmega``.
+    """Residual ``R(x, Omega)`` of the ship condensed onto the isolator, with analytic ``dR/dx`` and ``dR/dOmega``.
+
+    The unknowns x are the 2H+1 real coefficients of Delta; R_k is the residual
+    of the module docstring (eqs. 10–11 balanced harmonic by harmonic).
+    Implements :class:`hbcont._typing.HarmonicBalance`.
 
     Parameters
     ----------
@@ -43,6 +47,27 @@ class ShipHarmonicBalance:
         The sample grid (``time_samples``: it brackets the zero crossings and
         carries the uniform AFT), the quadrature and its nodes, the grazing
         diagnostic.
+
+    Attributes
+    ----------
+    basis : HarmonicBasis
+    spring, damper : quadratures
+        Of the laws ``Delta|Delta|^(q-1)`` and ``2 eta Delta'|Delta'|^(p-1)`` (eq. 11).
+    n_unknowns : int
+        2H+1.
+    nfev : int
+        Residual and linearisation calls so far.
+
+    Examples
+    --------
+    >>> from hbcont.hb.first_harmonic import PaperFirstHarmonic
+    >>> from hbcont.hb.ship_residual import ShipHarmonicBalance
+    >>> from hbcont.models.ship import IsolatorParameters, ShipModel
+    >>> model = ShipModel.from_parameters(isolator=IsolatorParameters(q=2.0))
+    >>> hb = ShipHarmonicBalance(model, 1)
+    >>> paper = PaperFirstHarmonic(model)        # at H = 1 the paper's closed form solves the same equations
+    >>> [bool(abs(hb.residual(paper.coefficients(X), 0.5)).max() < 1e-12) for X in paper.all_solutions(0.5)]
+    [True, True, True]
     """
 
     def __init__(self, model: ShipModel, harmonics: int, *, options: HBOptions = HBOptions()):
@@ -108,7 +133,23 @@ class ShipHarmonicBalance:
 
     # ------------------------------------------------------------ nonlinear part
     def force(self, x, Omega, jacobian: bool = True):
-        """Coefficients of the isolator force, dF/dx and dF/dOmega."""
+        """Coefficients of the nondimensional isolator force f (eq. 11) and its derivatives.
+
+        Parameters
+        ----------
+        x : (2H+1,) array
+            Real coefficients ``[a0, a1, b1, ..., aH, bH]`` of the relative displacement Delta / a.
+        Omega : float
+            Nondimensional encounter frequency omega_e / Omega0.  Delta' = Omega dDelta/dtheta enters the damper.
+        jacobian : bool
+            Also return the derivatives (default True).
+
+        Returns
+        -------
+        (F, J, dF)
+            F (2H+1,) the real coefficients of f, J = dF/dx (2H+1, 2H+1) and
+            dF = dF/dOmega (2H+1,); J and dF are None when ``jacobian`` is False.
+        """
         v = Omega * (self.basis.D @ x)
         Fq, Jq = self.spring.evaluate(x, jacobian)
         Fp, Jp = self.damper.evaluate(v, jacobian)
@@ -122,6 +163,19 @@ class ShipHarmonicBalance:
 
     # ------------------------------------------------------------ protocol
     def residual(self, x, Omega):
+        """The harmonic-balance residual R(x, Omega) (module docstring, eqs. 10–11).
+
+        Parameters
+        ----------
+        x : (2H+1,) array
+            Real coefficients ``[a0, a1, b1, ..., aH, bH]`` of the relative displacement Delta / a.
+        Omega : float
+            Nondimensional encounter frequency omega_e / Omega0.
+
+        Returns
+        -------
+        array, the shape of ``x``
+        """
         self.nfev += 1
         x = np.asarray(x, dtype=float)
         s, _, D, _, e, _ = self._linear(Omega)
@@ -129,6 +183,23 @@ class ShipHarmonicBalance:
         return s * x + self._apply(D, F) - e
 
     def linearize(self, x, Omega, need_lambda: bool = True):
+        """``(R, dR/dx, dR/dOmega)`` at (x, Omega), all analytic.
+
+        Parameters
+        ----------
+        x : (2H+1,) array
+            Real coefficients ``[a0, a1, b1, ..., aH, bH]`` of the relative displacement Delta / a.
+        Omega : float
+            Nondimensional encounter frequency omega_e / Omega0.
+        need_lambda : bool
+            Also compute dR/dOmega (default True).
+
+        Returns
+        -------
+        (R, J, dR)
+            R (n,), J = dR/dx (n, n) and dR = dR/dOmega (n,), or None when
+            ``need_lambda`` is False; n = ``n_unknowns``.
+        """
         self.nfev += 1
         x = np.asarray(x, dtype=float)
         s, ds, D, dD, e, de = self._linear(Omega)
@@ -142,7 +213,18 @@ class ShipHarmonicBalance:
         return r, J, dr
 
     def initial_guess(self, Omega):
-        """Linear response with the isolator replaced by unit stiffness and damping 2 eta."""
+        """Linear response with the isolator replaced by unit stiffness and damping 2 eta.
+
+        Parameters
+        ----------
+        Omega : float
+            Nondimensional encounter frequency omega_e / Omega0.
+
+        Returns
+        -------
+        (2H+1,) array
+            The first harmonic of Delta of the linearised (p = q = 1) model; higher harmonics zero.
+        """
         s, _, D, _, e, _ = self._linear(Omega)
         x = np.zeros(self.n_unknowns)
         Z = -Omega ** 2 + D[1] * (1.0 + 2j * self.model.eta * Omega)
@@ -151,7 +233,21 @@ class ShipHarmonicBalance:
         return x
 
     def candidate_starts(self, Omega):
-        """The linear start, then every first-harmonic solution lifted to H harmonics (a generator)."""
+        """Start values at Omega: the linear start, then every first-harmonic solution lifted to H harmonics.
+
+        The first-harmonic solutions are those of the paper's closed form
+        (:meth:`~hbcont.hb.first_harmonic.PaperFirstHarmonic.all_solutions`), computed
+        only when the generator gets that far.
+
+        Parameters
+        ----------
+        Omega : float
+            Nondimensional encounter frequency omega_e / Omega0.
+
+        Yields
+        ------
+        (2H+1,) array
+        """
         yield self.initial_guess(Omega)
         for X in PaperFirstHarmonic(self.model).all_solutions(Omega):
             x = np.zeros(self.n_unknowns)
@@ -160,15 +256,46 @@ class ShipHarmonicBalance:
 
     # ------------------------------------------------------------ stability
     def variational_system(self, x, Omega, m_max: int | None = None, mode_cutoff: float | None = None):
-        """Linearised equations of motion about the orbit x (for Hill / Floquet): :mod:`hbcont.hb.ship_variational`.
+        """The linearised equations of motion about the orbit x (for Hill's method and the monodromy).
 
-        ``mode_cutoff`` keeps only the hull modes with
-        ``Xi_n <= mode_cutoff * max((H + 1) Omega, 1)`` (and always heave and pitch).
+        Parameters
+        ----------
+        x : (2H+1,) array
+            Real coefficients ``[a0, a1, b1, ..., aH, bH]`` of the relative displacement Delta / a.
+        Omega : float
+            Nondimensional encounter frequency omega_e / Omega0.
+        m_max : int, optional
+            Highest Fourier coefficient of the periodic coefficients kept (default 2H).
+        mode_cutoff : float, optional
+            Keep only the hull modes with ``Xi_n <= mode_cutoff * max((H + 1) Omega, 1)``
+            (and always heave and pitch); None keeps every mode.
+
+        Returns
+        -------
+        PeriodicLinearSystem
+            ``s' = A(t) s`` with state ``[Delta, q_kept, Delta', q_kept']``
+            (:mod:`hbcont.hb.ship_variational`); period 2 pi / Omega.
         """
         return self._variational.system(x, Omega, m_max, mode_cutoff)
 
     def variational_systems(self, xs, Omegas, m_max: int | None = None, mode_cutoff: float | None = None) -> list:
-        """:meth:`variational_system` of many orbits (one after the other: the kept modes depend on Omega)."""
+        """:meth:`variational_system` of many orbits (one after the other: the kept modes depend on Omega).
+
+        Parameters
+        ----------
+        xs : sequence of (2H+1,) array
+        Omegas : sequence of float
+            Nondimensional encounter frequency omega_e / Omega0.
+        m_max : int, optional
+            Highest Fourier coefficient kept (default 2H).
+        mode_cutoff : float, optional
+            As for :meth:`variational_system`.
+
+        Returns
+        -------
+        list of PeriodicLinearSystem
+            One per orbit, in order.
+        """
         return [self.variational_system(x, w, m_max, mode_cutoff) for x, w in zip(xs, Omegas)]
 
     def grazing(self, x, Omega) -> list:
@@ -176,6 +303,18 @@ class ShipHarmonicBalance:
 
         A signal grazes when its smallest |local extremum| is below
         ``options.grazing_threshold`` of its maximum (:func:`~hbcont.hb.signals.grazing_margin`).
+
+        Parameters
+        ----------
+        x : (2H+1,) array
+            Real coefficients ``[a0, a1, b1, ..., aH, bH]`` of the relative displacement Delta / a.
+        Omega : float
+            Nondimensional encounter frequency omega_e / Omega0.
+
+        Returns
+        -------
+        list of str
+            One sentence fragment per law (spring on Delta, damper on Delta'); empty when none grazes.
         """
         out = []
         threshold = self.options.grazing_threshold
@@ -191,17 +330,65 @@ class ShipHarmonicBalance:
 
     # ------------------------------------------------------------ results
     def to_harmonics(self, x, Omega):
-        """Complex harmonics (Delta_k, F_k), k = 0..H."""
+        """Complex harmonics (Delta_k, F_k), k = 0..H, of the relative displacement and the isolator force.
+
+        Parameters
+        ----------
+        x : (2H+1,) array
+            Real coefficients ``[a0, a1, b1, ..., aH, bH]`` of the relative displacement Delta / a.
+        Omega : float
+            Nondimensional encounter frequency omega_e / Omega0.
+
+        Returns
+        -------
+        (delta, force)
+            Two (H+1,) complex arrays (``u = Re sum_k U_k e^{i k Omega T}``).
+        """
         F, _, _ = self.force(np.asarray(x, dtype=float), Omega, jacobian=False)
         return HarmonicBasis.to_complex(np.asarray(x)), HarmonicBasis.to_complex(F)
 
     def linear_response(self, x, Omega):
-        """Complex harmonics of the hull's modal coordinates, (H+1, n_modes) (the model's receptances)."""
+        """Complex harmonics of the hull's modal coordinates (the model's receptances).
+
+        Parameters
+        ----------
+        x : (2H+1,) array
+            Real coefficients ``[a0, a1, b1, ..., aH, bH]`` of the relative displacement Delta / a.
+        Omega : float
+            Nondimensional encounter frequency omega_e / Omega0.
+
+        Returns
+        -------
+        (H+1, n_modes) complex array
+            q_nk of :meth:`hbcont.models.ship.ShipModel.modal_response`.
+        """
         _, force = self.to_harmonics(x, Omega)
         return self.model.modal_response(Omega, force)
 
     def coefficients(self, x):
+        """The stored coefficients of a solution: x itself (the coefficients of Delta).
+
+        Parameters
+        ----------
+        x : (2H+1,) array
+            Real coefficients ``[a0, a1, b1, ..., aH, bH]`` of the relative displacement Delta / a.
+
+        Returns
+        -------
+        (2H+1,) array
+        """
         return np.asarray(x, dtype=float)
 
     def from_coefficients(self, c):
+        """Inverse of :meth:`coefficients` (the identity).
+
+        Parameters
+        ----------
+        c : (2H+1,) array
+            Stored coefficients of Delta.
+
+        Returns
+        -------
+        (2H+1,) array
+        """
         return np.asarray(c, dtype=float)

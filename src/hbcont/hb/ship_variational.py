@@ -38,7 +38,27 @@ class ShipVariational:
         self.harmonics = basis.H
 
     def system(self, x, Omega, m_max: int | None = None, mode_cutoff: float | None = None) -> PeriodicLinearSystem:
-        """The variational system about the orbit with coefficients x of Delta at Omega."""
+        """The variational system about the orbit with coefficients x of Delta at Omega.
+
+        Parameters
+        ----------
+        x : (2H+1,) array
+            Real coefficients of Delta (the residual's unknowns).
+        Omega : float
+            Nondimensional encounter frequency.
+        m_max : int, optional
+            Highest Fourier coefficient of k(t), c(t) kept (default 2H).
+        mode_cutoff : float, optional
+            Keep the hull modes with ``Xi_n <= mode_cutoff * max((H + 1) Omega, 1)``
+            (heave and pitch always); None keeps all.
+
+        Returns
+        -------
+        PeriodicLinearSystem
+            State ``[Delta, q_kept, Delta', q_kept']``; two terms, the spring slope
+            k(t) = f_q'(Delta) on Delta and the damper slope c(t) = f_p'(Delta') on
+            Delta'; ``exact`` is set when both slopes are bounded (p, q >= 1).
+        """
         m = self.model
         x = np.asarray(x, dtype=float)
         m_max = 2 * self.harmonics if m_max is None else m_max

@@ -10,19 +10,63 @@ import numpy as np
 
 
 def time_average(U: np.ndarray, V: np.ndarray) -> float:
-    """``<u v>`` for complex harmonics U_k, V_k, k = 0..H."""
+    """``<u v>`` over one period for complex harmonics U_k, V_k, k = 0..H (Parseval).
+
+    ``<u v> = Re(U_0 conj V_0) + 1/2 sum_{k>=1} Re(U_k conj V_k)``.
+
+    Parameters
+    ----------
+    U, V : (H+1,) complex arrays
+        Harmonics with ``u = Re sum_k U_k e^{i k theta}``.
+
+    Returns
+    -------
+    float
+    """
     U = np.asarray(U)
     V = np.asarray(V)
     return float(np.real(U[0] * np.conj(V[0])) + 0.5 * np.real(np.sum(U[1:] * np.conj(V[1:]))))
 
 
 def time_average_batch(U: np.ndarray, V: np.ndarray) -> np.ndarray:
-    """:func:`time_average` for stacks of harmonics, shape (..., H+1) -> (...)."""
+    """:func:`time_average` for stacks of harmonics.
+
+    Parameters
+    ----------
+    U, V : (..., H+1) complex arrays
+        Broadcast against each other.
+
+    Returns
+    -------
+    array of shape ``(...)``
+    """
     return np.real(U[..., 0] * np.conj(V[..., 0])) + 0.5 * np.real(np.sum(U[..., 1:] * np.conj(V[..., 1:]), axis=-1))
 
 
 def peak_value(delta: np.ndarray, samples_per_harmonic: int = 64, newton_steps: int = 4) -> float:
-    """max_T |Delta(T)| from its harmonics (grid search refined by Newton)."""
+    """max_T |u(T)| of one signal from its complex harmonics (grid search refined by Newton).
+
+    Parameters
+    ----------
+    delta : (H+1,) complex array
+        Harmonics of u (``u = Re sum_k U_k e^{i k theta}``).
+    samples_per_harmonic : int
+        Grid points per harmonic of the search (default 64, ``HBOptions.peak_samples_per_harmonic``).
+    newton_steps : int
+        Newton steps on du/dtheta = 0 from the best grid point (default 4).
+
+    Returns
+    -------
+    float
+        |U_1| exactly for a zero-mean first-harmonic signal.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from hbcont.hb.signals import peak_value
+    >>> round(peak_value(np.array([0.0, 1.0, 0.5j])), 12)      # cos t - 0.5 sin 2t
+    1.299038105677
+    """
     delta = np.asarray(delta, dtype=complex)
     H = delta.size - 1
     if H == 1 and delta[0] == 0:
@@ -46,7 +90,21 @@ def peak_value(delta: np.ndarray, samples_per_harmonic: int = 64, newton_steps: 
 
 
 def peak_values(delta: np.ndarray, samples_per_harmonic: int = 64, newton_steps: int = 4) -> np.ndarray:
-    """max_T |u(T)| for many signals given by complex harmonics (npts, H+1)."""
+    """max_T |u(T)| for many signals given by complex harmonics (vectorised :func:`peak_value`).
+
+    Parameters
+    ----------
+    delta : (npts, H+1) complex array
+        One signal per row.
+    samples_per_harmonic : int
+        Grid points per harmonic of the search (default 64).
+    newton_steps : int
+        Newton steps on du/dtheta = 0 (default 4).
+
+    Returns
+    -------
+    (npts,) array
+    """
     delta = np.asarray(delta, dtype=complex)
     npts, h1 = delta.shape
     if h1 == 2 and np.all(delta[:, 0] == 0):
@@ -73,6 +131,20 @@ def grazing_margin(basis: HarmonicBasis, x, samples: int = 8192) -> float:
     vanish.  For a power law with exponent e < 1 the residual is not
     differentiable there (the Jacobian diverges like log(1/margin)), which is
     where Newton-based continuation can stall.  A diagnostic (fine sampling), not a hot-path routine.
+
+    Parameters
+    ----------
+    basis : HarmonicBasis
+        The basis of x (its H).
+    x : (2H+1,) array
+        Real coefficients of u.
+    samples : int
+        Samples per period (default 8192, ``HBOptions.grazing_samples``).
+
+    Returns
+    -------
+    float
+        In [0, 1]; inf when u has no extremum or vanishes identically.
     """
     th = 2.0 * np.pi * np.arange(samples) / samples
     u = basis.synthesis(th) @ np.asarray(x, dtype=float)

@@ -48,14 +48,29 @@ class PeriodicLinearSystem:
 
     @property
     def n(self) -> int:
+        """State size n."""
         return self.A0.shape[0]
 
     @property
     def period(self) -> float:
+        """The period 2 pi / Omega (time units of the model)."""
         return 2.0 * np.pi / self.Omega
 
     def matrix(self, t) -> np.ndarray:
-        """A(t) at times t (array): shape t.shape + (n, n)."""
+        """A(t) at times t.
+
+        Uses ``exact`` (the coefficients along the orbit) when given, else the
+        truncated Fourier series of ``h``.
+
+        Parameters
+        ----------
+        t : float or array_like
+            Times (units of the model: T for the ship, t for MDOF models).
+
+        Returns
+        -------
+        array of shape ``t.shape + (n, n)``
+        """
         t = np.asarray(t, dtype=float)
         if self.exact is not None:
             c = self.exact(t * self.Omega)

@@ -21,7 +21,17 @@ TINY = np.finfo(float).tiny
 
 
 def projection_scale(H: int) -> np.ndarray:
-    """1/(2 pi) for the mean, 1/pi for the cosine and sine coefficients."""
+    """The factors of the Fourier projections: 1/(2 pi) for the mean, 1/pi for the cosine and sine coefficients.
+
+    Parameters
+    ----------
+    H : int
+        Highest harmonic.
+
+    Returns
+    -------
+    (2H+1,) array
+    """
     s = np.full(2 * H + 1, 1.0 / np.pi)
     s[0] = 0.5 / np.pi
     return s
@@ -96,7 +106,7 @@ class ZeroCrossingQuadrature:
         return t
 
     def zeros(self, x) -> np.ndarray:
-        """Sorted zero crossings of u in [0, 2pi).
+        """Sorted zero crossings of u(theta) = S(theta) x in [0, 2 pi).
 
         Simple zeros are bracketed by sign changes on the grid.  A pair of zeros
         inside one grid cell (u dips through zero between two samples of equal
@@ -105,7 +115,18 @@ class ZeroCrossingQuadrature:
         is within the bound max|u''| h^2 / 2 of zero has its extremum located
         (root of u'), and if u there has the other sign, the cell holds two
         brackets.  Missing such a pair would integrate |u|^(e-1) across its
-        singularities and make the residual jump as the pair appears.
+        singularities and make the residual jump as the pair appears.  Each zero
+        is refined by safeguarded Newton (``options.zero_iterations``, ``zero_step``).
+
+        Parameters
+        ----------
+        x : (2H+1,) array
+            Real coefficients ``[a0, a1, b1, ..., aH, bH]`` of the argument u(theta) of the law.
+
+        Returns
+        -------
+        (z,) array
+            The crossing phases [rad], increasing (empty for a one-signed u).
         """
         b = self.basis
         h = self._h
@@ -141,6 +162,26 @@ class ZeroCrossingQuadrature:
         return np.sort(self._refine(x, dx, a, c, pos_a, t0))
 
     def evaluate(self, x, jacobian: bool = True):
+        """Fourier coefficients of f(u(theta)) and their Jacobian.
+
+        Gauss–Jacobi quadrature with weight (1 - tau^2)^(e-1) on each interval between
+        consecutive zero crossings (spectrally accurate, finite Jacobian for e < 1); a
+        signal with fewer than two crossings is one-signed and smooth, and uses the
+        trapezoidal rule on the grid (its slope floored at ``options.slope_floor`` max |u|).
+
+        Parameters
+        ----------
+        x : (2H+1,) array
+            Real coefficients ``[a0, a1, b1, ..., aH, bH]`` of the argument u(theta) of the law.
+        jacobian : bool
+            Also return dF/dx (default True).
+
+        Returns
+        -------
+        (F, J)
+            F (2H+1,): ``F_0 = (1/2pi) int f``, ``F_ak, F_bk = (1/pi) int f (cos, sin) k theta``;
+            J (2H+1, 2H+1): dF/dx, or None when ``jacobian`` is False.
+        """
         x = np.asarray(x, dtype=float)
         t = self.zeros(x)
         if t.size < 2:
@@ -160,9 +201,22 @@ class ZeroCrossingQuadrature:
         return F, J
 
     def derivative_harmonics(self, x, m_max: int) -> np.ndarray:
-        """Complex Fourier coefficients h_m = (1/2pi) int f'(u) e^{-i m theta}, m = 0..m_max.
+        """Complex Fourier coefficients h_m = (1/2pi) int f'(u(theta)) e^{-i m theta} dtheta, m = 0..m_max.
+
+        The periodic coefficients of the variational equations (:mod:`hbcont.hb.variational`).
 
         Integrable at the zero crossings for e < 1, so finite.
+
+        Parameters
+        ----------
+        x : (2H+1,) array
+            Real coefficients ``[a0, a1, b1, ..., aH, bH]`` of the argument u(theta) of the law.
+        m_max : int
+            Highest coefficient (2H for Hill's method).
+
+        Returns
+        -------
+        (m_max+1,) complex array
         """
         x = np.asarray(x, dtype=float)
         t = self.zeros(x)
@@ -202,13 +256,45 @@ class ZeroCrossingQuadrature:
         return self.law.bounded_slope
 
     def pointwise_derivative(self, u) -> np.ndarray:
-        """f'(u) at the values u."""
+        """f'(u) at the values u.
+
+        Parameters
+        ----------
+        u : array_like
+            Values of the argument.
+
+        Returns
+        -------
+        array, the shape of ``u``
+        """
         return self.law.derivative(np.asarray(u, dtype=float))
 
     def evaluate_columns(self, X) -> np.ndarray:
-        """Force coefficients of every column of X (2H+1, P), (2H+1, P)."""
+        """Force coefficients of every column of X at once (one :meth:`evaluate` per column).
+
+        Parameters
+        ----------
+        X : (2H+1, P) array
+            P coefficient vectors of the argument, one per column.
+
+        Returns
+        -------
+        (2H+1, P) array
+        """
         return np.column_stack([self.evaluate(X[:, j], jacobian=False)[0] for j in range(X.shape[1])])
 
     def derivative_harmonics_many(self, X, m_max: int) -> np.ndarray:
-        """:meth:`derivative_harmonics` of every column of X (2H+1, P): shape (P, m_max + 1)."""
+        """:meth:`derivative_harmonics` of every column of X at once (one :meth:`derivative_harmonics` per column).
+
+        Parameters
+        ----------
+        X : (2H+1, P) array
+            P coefficient vectors of the argument, one per column.
+        m_max : int
+            Highest coefficient.
+
+        Returns
+        -------
+        (P, m_max+1) complex array
+        """
         return np.array([self.derivative_harmonics(X[:, j], m_max) for j in range(X.shape[1])]).reshape(-1, m_max + 1)
