@@ -64,12 +64,42 @@ class FoldCurveSystem:
 
     # -------------------------------------------------------------- helpers
     def mu(self, lam: float) -> float:
+        """The parameter value mu of a continuation parameter lam (``exp(lam)`` with ``log=True``).
+
+        Parameters
+        ----------
+        lam : float
+
+        Returns
+        -------
+        float
+        """
         return float(np.exp(lam)) if self.log else float(lam)
 
     def lam(self, mu: float) -> float:
+        """The continuation parameter of a parameter value mu (``log(mu)`` with ``log=True``).
+
+        Parameters
+        ----------
+        mu : float
+
+        Returns
+        -------
+        float
+        """
         return float(np.log(mu)) if self.log else float(mu)
 
     def system(self, mu: float):
+        """The residual system at parameter value mu (from ``factory``; the last ``cache`` kept).
+
+        Parameters
+        ----------
+        mu : float
+
+        Returns
+        -------
+        The factory's residual system.
+        """
         key = float(mu)
         if key in self._systems:
             self._systems.move_to_end(key)
@@ -93,7 +123,18 @@ class FoldCurveSystem:
         return vg[:n], wg[:n], vg[n]
 
     def update_border(self, z, lam):
-        """Refresh the bordering vector with the current null vector (keeps the bordered system well conditioned)."""
+        """Refresh the bordering vector with the current null vector (keeps the bordered system well conditioned).
+
+        Called after every accepted step of the fold curve (``on_step`` of
+        :func:`~hbcont.continuation.palc.continue_branch`).
+
+        Parameters
+        ----------
+        z : (n+1,) array
+            The current point (x, Omega).
+        lam : float
+            Its continuation parameter.
+        """
         x, W = z[:-1], z[-1]
         _, Jx, _ = self.system(self.mu(lam)).linearize(x, W, True)
         v, _, _ = self._g(Jx)
@@ -103,11 +144,44 @@ class FoldCurveSystem:
 
     # -------------------------------------------------------------- protocol
     def residual(self, z, lam):
+        """``(R(x, Omega; mu), g(x, Omega; mu))``, the minimally augmented fold system.
+
+        Parameters
+        ----------
+        z : (n+1,) array
+            Unknowns (x, Omega).
+        lam : float
+            Continuation parameter (mu or log mu).
+
+        Returns
+        -------
+        (n+1,) array
+        """
         x, W = z[:-1], z[-1]
         r, Jx, _ = self.system(self.mu(lam)).linearize(x, W, False)
         return np.append(r, self._g(Jx)[2])
 
     def linearize(self, z, lam, need_lambda: bool = True):
+        """Residual, Jacobian in z = (x, Omega) and derivative in lam of the fold system.
+
+        R_x, R_Omega are analytic; g_x, g_Omega come from linearisations at
+        ``x +- eps v`` (``eps = fd_step |x| / |v|``); R_lam, g_lam are central
+        differences with the model rebuilt at lam +- h, ``h = rel_step max(|lam|, 1)``.
+
+        Parameters
+        ----------
+        z : (n+1,) array
+            Unknowns (x, Omega).
+        lam : float
+            Continuation parameter (mu or log mu).
+        need_lambda : bool
+            Also compute d/dlam (default True; two extra model builds).
+
+        Returns
+        -------
+        (r, J, dr)
+            r (n+1,), J (n+1, n+1) and dr (n+1,) or None.
+        """
         x, W = np.asarray(z[:-1], dtype=float), float(z[-1])
         mu = self.mu(lam)
         sys_ = self.system(mu)

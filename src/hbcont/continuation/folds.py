@@ -28,7 +28,23 @@ TINY = np.finfo(float).tiny
 
 @dataclass
 class FoldPoint:
-    """A located (or only bracketed) fold."""
+    """A located (or only bracketed) fold.
+
+    Attributes
+    ----------
+    x : (n,) array
+        The unknowns at the fold.
+    lam : float
+        Its parameter value.
+    null_vector : (n,) array
+        Unit null vector of R_x there, oriented along the branch's tangent.
+    precision : float
+        The last |d lam| of the Newton iteration (or the bracket width).
+    status : str
+        ``"located"`` or ``"bracketed"``.
+    evaluations : int
+        Linearisations spent.
+    """
 
     x: np.ndarray
     lam: float
@@ -52,12 +68,30 @@ def _bordered(Jx, b, c):
 
 
 def locate_fold(system, left, right, options) -> FoldPoint:
-    """Locate the fold between two branch points ``(x, lam, tangent)``.
+    """Locate the fold between two branch points by Newton on the minimally augmented system.
 
-    The start is the point where the interpolated d lam / ds vanishes.  If
-    Newton on the augmented system fails or leaves the bracket, the
-    interpolated point is returned with status ``"bracketed"`` and the bracket
-    width as its precision.
+    The start is the point where the interpolated d lam / ds vanishes.
+    Converged when the update satisfies ``|d lam| <= fold_tol max(1, |lam|)`` and
+    ``|dx| <= fold_xtol max(|x|, x_floor)``.  If Newton fails (a singular
+    system, more than ``fold_max_iter`` iterations, or an update beyond
+    ``fold_wander`` times the bracket), the fold is located by regula falsi on
+    d lam / ds along the chord instead; that returns status ``"bracketed"``
+    with the bracket width as its precision if it does not converge either.
+
+    Parameters
+    ----------
+    system : Residual
+        ``linearize(x, lam, True) -> (R, R_x, R_lam)``.
+    left, right : tuple
+        ``(x, lam, tangent)`` of the points on both sides of the fold: x (n,),
+        tangent (n+1,) with d lam / ds of opposite signs.
+    options : ContinuationOptions
+        ``fold_max_iter``, ``fold_fd_step``, ``fold_tol``, ``fold_xtol``,
+        ``fold_wander``, ``x_floor`` and the ``fold_chord_*`` settings.
+
+    Returns
+    -------
+    FoldPoint
     """
     (x0, l0, t0), (x1, l1, t1) = left, right
     s = t0[-1] / (t0[-1] - t1[-1])
@@ -110,11 +144,37 @@ def locate_fold(system, left, right, options) -> FoldPoint:
 
 
 def correct_on_chord(system, ya, d, s: float, *, tol: float, x_floor: float, max_iter: int):
-    """The branch point on the hyperplane through ya + s d orthogonal to the chord d (Newton on the
-    bordered system ``[R_x R_lam; d^T] dy = -(R, <d, y - y_p>)``).
+    """The branch point on the hyperplane through ya + s d orthogonal to the chord d.
 
-    Returns ``(y, converged, evaluations)``; converged when the update is below
-    ``tol (|y| + x_floor)``.
+    Newton on the bordered system ``[R_x R_lam; d^T] dy = -(R, <d, y - y_p>)``,
+    y_p = ya + s d.
+
+    Parameters
+    ----------
+    system : Residual
+        ``linearize(x, lam, True) -> (R, R_x, R_lam)``.
+    ya : (n+1,) array
+        The chord's start (x, lam).
+    d : (n+1,) array
+        The chord (end minus start).
+    s : float
+        Position along the chord (0 at ya, 1 at ya + d).
+    tol : float
+        Converged when the update is below ``tol (|y| + x_floor)``.
+    x_floor : float
+        Absolute floor of that test.
+    max_iter : int
+        Newton iterations at most.
+
+    Returns
+    -------
+    (y, converged, evaluations)
+        The last iterate (n+1,), whether it converged, and the iterations used.
+
+    Raises
+    ------
+    numpy.linalg.LinAlgError
+        When the bordered matrix is singular.
     """
     n = ya.size - 1
     yp = ya + s * d

@@ -41,12 +41,35 @@ def _solve(A, b):
 
 
 class StepFailure(Exception):
-    """The step size fell below ``ds_min``; carries a message for the user."""
+    """The step size fell below ``ds_min`` (or the start did not converge); carries a message for the user.
+
+    Raised by :class:`PALCStepper`; :func:`continue_branch` turns it into
+    ``Termination.DS_BELOW_MIN`` or ``START_FAILED``.
+    """
 
 
 @dataclass
 class ContinuationResult:
-    """Points of a continuation run, its folds and why it stopped."""
+    """Points of a continuation run, its folds and why it stopped.
+
+    Attributes
+    ----------
+    lam : (k,) array
+        Parameter of each point (located folds and the end on the window edge included).
+    x : (k, n) array
+        The unknowns at each point.
+    tangent : (k, n+1) array
+        Unit tangent (dx, dlam) at each point, in the scaled metric of the point
+        (a fold stores its null vector with dlam = 0).
+    folds : list of (int, FoldPoint)
+        Index into the point list and the located fold.
+    termination : Termination
+    message : str
+        What happened and, on failure, what to change.
+    counters : dict
+        ``steps``, ``rejected``, ``linearize``, ``solves``, ``points`` and the
+        step size ``last_ds`` to resume with.
+    """
 
     lam: np.ndarray
     x: np.ndarray
@@ -58,14 +81,44 @@ class ContinuationResult:
 
 
 class PALCStepper:
-    """One pseudo-arclength step at a time.
+    """One pseudo-arclength step at a time (the stepping object behind :func:`continue_branch`).
+
+    The start point is first corrected by Newton at fixed ``lam0``
+    (``options.start_max_iter`` iterations).
 
     Parameters
     ----------
-    system : residual protocol (see module docstring)
-    x0, lam0 : a point on (or near) the branch; it is corrected at fixed lam0
-    direction : +1 or -1, the initial sign of d lam / ds
+    system : Residual
+        ``linearize(x, lam, need_lambda) -> (R, dR/dx, dR/dlam)`` (:class:`hbcont._typing.Residual`).
+    x0 : (n,) array
+        A point on (or near) the branch at ``lam0``.
+    lam0 : float
+        Its parameter value.
+    direction : float
+        +1 or -1: the initial sign of d lam / ds (default +1).
     options : ContinuationOptions
+        Step control, corrector, scaling and fold settings.
+    tangent_hint : (n+1,) array, optional
+        Orient the first tangent along this vector (dx, dlam) instead of
+        ``direction`` (a resumed branch: the secant of its last two points).
+    ds0 : float, optional
+        First step size (default ``options.ds0``).
+
+    Attributes
+    ----------
+    x, lam : (n,) array and float
+        The current point.
+    t : (n+1,) array
+        Unit tangent at the current point in the scaled metric.
+    ds : float
+        The step size of the next attempt.
+    counters : dict
+        ``steps``, ``rejected``, ``linearize``, ``solves``.
+
+    Raises
+    ------
+    StepFailure
+        The start point does not converge, or the first tangent system is singular.
     """
 
     def __init__(self, system, x0, lam0: float, *, direction: float = 1.0,
@@ -105,10 +158,12 @@ class PALCStepper:
 
     @property
     def sigma(self) -> float:
+        """The scale sigma_x = max(|x|_2, x_floor) of the metric at the current point (1 with ``scaling="none"``)."""
         return self._sigma_value
 
     @sigma.setter
     def sigma(self, value):
+        """Set sigma_x and the metric weights (1/sigma_x^2 on x, 1/lam_scale^2 on lam)."""
         self._sigma_value = value
         n = self.x.size
         self._w = np.full(n + 1, 1.0 / value ** 2)
@@ -118,7 +173,17 @@ class PALCStepper:
         return self._w
 
     def norm(self, v) -> float:
-        """Scaled norm of a vector (dx, dlam)."""
+        """Scaled norm of a vector (dx, dlam): ``sqrt(|dx|^2 / sigma_x^2 + dlam^2 / lam_scale^2)``.
+
+        Parameters
+        ----------
+        v : (n+1,) array
+            A difference of points or a tangent.
+
+        Returns
+        -------
+        float
+        """
         return math.sqrt(float(np.dot(self._w * v, v)))
 
     def _tangent(self, Jx, Jl, c):
@@ -141,7 +206,24 @@ class PALCStepper:
 
     # ------------------------------------------------------------ one step
     def step(self):
-        """Advance by one accepted step; raises :class:`StepFailure` below ds_min."""
+        """Advance by one accepted step.
+
+        A rejected attempt (corrector not converged, contraction above
+        ``max_contraction``, tangent turned by more than ``max_angle``) multiplies
+        ``ds`` by ``step_shrink`` and tries again; after an accepted step ``ds`` grows
+        or shrinks by ``target_iter / iterations`` (between ``step_shrink`` and
+        ``step_growth``, at most ``ds_max``).
+
+        Returns
+        -------
+        (n+1,) array
+            The previous point (x, lam).
+
+        Raises
+        ------
+        StepFailure
+            When ``ds`` falls below ``ds_min``.
+        """
         o = self.opts
         while True:
             ok, info = self._attempt(self.ds)
@@ -276,11 +358,64 @@ def continue_branch(system, x0, lam0: float, lam_end: float, *, options: Continu
     The window is ``[lam0, lam_end]`` (or ``window=(lo, hi)``).  Folds (sign
     changes of d lam / ds) are located by :func:`locate_fold` and inserted into
     the point list, so that segments split exactly there.  The last point is
-    corrected onto the window edge exactly.  ``tangent_hint`` and ``ds0``
-    restart a stored branch exactly where it stopped (resume).  ``on_step(stepper)``
-    is called after every accepted step; ``lam_name`` names the parameter in messages.
-    ``closed=True`` also ends the run when the branch comes back to its start
-    (an isolated closed curve), closing the point list.
+    corrected onto the window edge exactly.  Generic over
+    :class:`hbcont._typing.Residual`: the circle below is as good a residual as a
+    harmonic balance.
+
+    Parameters
+    ----------
+    system : Residual
+        ``linearize(x, lam, need_lambda) -> (R, dR/dx, dR/dlam)``.
+    x0 : (n,) array
+        Start point (corrected at fixed ``lam0``).
+    lam0 : float
+        Start parameter.
+    lam_end : float
+        The end aimed at; the run starts towards it.
+    options : ContinuationOptions
+        Stepper, fold and stopping settings (default ``ContinuationOptions()``).
+    should_stop : callable, optional
+        ``should_stop() -> bool``, polled before every step; True ends the run with
+        ``Termination.USER_STOP``.
+    window : (float, float), optional
+        ``(lo, hi)`` instead of ``[min(lam0, lam_end), max(lam0, lam_end)]``.
+    tangent_hint : (n+1,) array, optional
+        Orientation of the first tangent (resume: the secant of the last two points).
+    ds0 : float, optional
+        First step size (resume: the stored ``counters["last_ds"]``).
+    on_step : callable, optional
+        ``on_step(stepper)``, called after every accepted step.
+    lam_name : str
+        Name of the parameter in messages (default ``"lam"``; ``"Omega"`` for frequency responses).
+    closed : bool
+        Also end the run when the branch comes back to its start (an isolated
+        closed curve), closing the point list (default False).
+
+    Returns
+    -------
+    ContinuationResult
+        ``termination`` is ``REACHED_END`` (the ``lam_end`` edge, or a closed
+        curve), ``LEFT_WINDOW`` (the branch turned back and left through the
+        edge it started from), ``MAX_STEPS``, ``DS_BELOW_MIN``, ``UNBOUNDED``
+        (|x|_2 above ``x_max``), ``USER_STOP`` or ``START_FAILED``; never raises
+        on a numerical failure.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from hbcont.continuation.palc import continue_branch
+    >>> class Circle:                        # (x - 2)^2 + lam^2 = 1: a fold at lam = 1
+    ...     n_unknowns = 1
+    ...     def residual(self, x, lam):
+    ...         return np.array([(x[0] - 2.0) ** 2 + lam ** 2 - 1.0])
+    ...     def linearize(self, x, lam, need_lambda=True):
+    ...         dlam = np.array([2.0 * lam]) if need_lambda else None
+    ...         return self.residual(x, lam), np.array([[2.0 * (x[0] - 2.0)]]), dlam
+    >>> res = continue_branch(Circle(), np.array([1.1]), 0.0, 2.0)
+    >>> [(f.status, round(f.lam, 10), round(float(f.x[0]), 10)) for _, f in res.folds]
+    [('located', 1.0, 2.0)]
+    >>> res.termination.value, round(float(res.x[-1, 0]), 10), float(res.lam[-1])
+    ('left-window', 3.0, 0.0)
     """
     lo, hi = window if window is not None else (min(lam0, lam_end), max(lam0, lam_end))
     direction = 1.0 if lam_end >= lam0 else -1.0

@@ -23,6 +23,19 @@ from ..solvers.newton import newton
 
 @dataclass
 class SweepJump:
+    """One jump of a natural-parameter sweep.
+
+    Attributes
+    ----------
+    index : int
+        The first point after the jump.
+    lam_before, lam_after : float
+        Parameter values of the two points of the jump step.
+    cause : str
+        ``"discontinuity"`` (Newton converged onto another branch) or
+        ``"newton-failure"`` (Newton from the previous point failed and a fresh
+        start found another branch).
+    """
     index: int            # first point after the jump
     lam_before: float
     lam_after: float
@@ -31,6 +44,24 @@ class SweepJump:
 
 @dataclass
 class SweepResult:
+    """Points of a natural-parameter sweep and its jumps.
+
+    Attributes
+    ----------
+    lam : (k,) array
+        Parameter of each solved grid point (in sweep order).
+    x : (k, n) array
+        The solutions.
+    newton_iterations : (k,) int array
+        Newton iterations of each point.
+    jumps : list of SweepJump
+    termination : Termination
+        ``REACHED_END``, ``START_FAILED``, ``NEWTON_FAILED`` or ``USER_STOP``.
+    message : str
+    failed_attempts : int
+        Points where Newton from the previous solution failed (and a fresh
+        start was tried).
+    """
     lam: np.ndarray
     x: np.ndarray
     newton_iterations: np.ndarray
@@ -43,7 +74,25 @@ class SweepResult:
 def sweep_grid(lam_start: float, lam_end: float, step: float, rtol: float = SweepOptions().grid_rtol) -> np.ndarray:
     """Grid from ``lam_start`` towards ``lam_end`` (inclusive) with spacing ``step``.
 
-    ``rtol`` (``SweepOptions.grid_rtol``): a last point within this fraction of the end is the end.
+    Parameters
+    ----------
+    lam_start, lam_end : float
+        First and last grid value (either order).
+    step : float
+        Spacing, > 0.
+    rtol : float
+        A last grid point within this fraction of a step of the end is the end
+        (default ``SweepOptions.grid_rtol``); otherwise the end is appended.
+
+    Returns
+    -------
+    (k,) array
+
+    Examples
+    --------
+    >>> from hbcont.continuation.sweep import sweep_grid
+    >>> sweep_grid(0.5, 0.6, 0.03)
+    array([0.5 , 0.53, 0.56, 0.59, 0.6 ])
     """
     n = int(np.floor(abs(lam_end - lam_start) / step + rtol))
     grid = lam_start + np.sign(lam_end - lam_start) * step * np.arange(n + 1)
@@ -58,10 +107,34 @@ def _same(a, b, rtol):
 
 def natural_sweep(system, lam_start: float, lam_end: float, *, options: SweepOptions = SweepOptions(),
                   newton_options: NewtonOptions = NewtonOptions(), x0=None, should_stop=None) -> SweepResult:
-    """Sweep ``lam`` from ``lam_start`` to ``lam_end``; see the module docstring.
+    """Sweep ``lam`` from ``lam_start`` to ``lam_end`` on a fixed grid; see the module docstring.
 
-    ``should_stop()`` (optional) is polled after every point; when it returns
-    True the sweep ends with ``Termination.USER_STOP`` and keeps what it has.
+    Each grid point starts Newton from the previous solution; when that fails,
+    the system's :meth:`candidate_starts` are tried and the converged solution
+    nearest the previous one is kept.  A step is a jump when the two solutions
+    are not on one branch (:class:`hbcont.options.SweepOptions`).
+
+    Parameters
+    ----------
+    system : StartingResidual
+        ``residual``, ``linearize``, ``initial_guess``, ``candidate_starts``
+        (:class:`hbcont._typing.StartingResidual`).
+    lam_start, lam_end : float
+        The sweep's first and last parameter value (down when ``lam_end < lam_start``).
+    options : SweepOptions
+        Step and jump test (default ``SweepOptions()``).
+    newton_options : NewtonOptions
+        Newton at each point (default ``NewtonOptions()``).
+    x0 : (n,) array, optional
+        Start at ``lam_start`` (default ``system.initial_guess(lam_start)``).
+    should_stop : callable, optional
+        ``should_stop() -> bool``, polled after every point; True ends the sweep
+        with ``Termination.USER_STOP`` and keeps what it has.
+
+    Returns
+    -------
+    SweepResult
+        A failure to converge is reported in ``termination``/``message``, never raised.
     """
     grid = sweep_grid(lam_start, lam_end, options.step, options.grid_rtol)
 
