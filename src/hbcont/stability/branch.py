@@ -43,15 +43,38 @@ def branch_stability(system, lam, xs, fold_indices=(), options: StabilityOptions
                      should_stop=None, breaks=()) -> StabilityResult | None:
     """Multipliers, labels and located bifurcations for the points of a branch.
 
-    Returns None when ``should_stop()`` becomes true (polled at every point).
-    ``breaks`` lists indices where a new, disconnected piece of the curve starts.
     Every located fold is a ``"fold"`` bifurcation, and a label change within
     ``options.fold_reach`` points of a located fold is attributed to that fold (with a
     reduced Hill truncation the multiplier crossing +1 can sit a point or two
     away from the exact harmonic-balance fold; at the fold itself the
     multiplier is 1 and the label is taken from the unstable side).  A
     period-doubling or Neimark–Sacker point closer than that to a fold is
-    therefore not reported separately.
+    therefore not reported separately.  Other label changes are located by
+    :func:`~hbcont.stability.locate.locate_on_chord`.
+
+    Parameters
+    ----------
+    system : System
+        The harmonic-balance system (:func:`hbcont.build_system`) whose solutions are analysed.
+    lam : (k,) array_like
+        Frequencies of the points.
+    xs : sequence of arrays
+        The solutions (the system's unknowns).
+    fold_indices : sequence of int
+        Indices of the located folds among the points.
+    options : StabilityOptions
+    continuation_options : ContinuationOptions
+        The corrector settings of the location on the chord.
+    should_stop : callable, optional
+        ``should_stop() -> bool``, polled at every point.
+    breaks : sequence of int
+        Indices where a new, disconnected piece of the curve starts (no label
+        change is located across them).
+
+    Returns
+    -------
+    StabilityResult or None
+        None when ``should_stop()`` became true.
     """
     lam = np.asarray(lam, dtype=float)
     mus = points_multipliers(system, xs, lam, options, should_stop=should_stop)
@@ -97,7 +120,27 @@ def branch_stability(system, lam, xs, fold_indices=(), options: StabilityOptions
 def insert_bifurcations(system, lam, xs, stab, fold_idx, options: StabilityOptions):
     """Insert the located non-fold bifurcation points into the point list (segments split there).
 
-    Returns ``(lam, xs, stability, fold indices, bifurcation rows)`` with every index shifted.
+    Each inserted point is labelled unstable and gets its own multipliers.
+
+    Parameters
+    ----------
+    system : System
+        The harmonic-balance system (:func:`hbcont.build_system`) whose solutions are analysed.
+    lam : sequence of float
+        Frequencies of the points.
+    xs : sequence of arrays
+        The solutions.
+    stab : StabilityResult
+        From :func:`branch_stability`.
+    fold_idx : sequence of int
+        Indices of the located folds.
+    options : StabilityOptions
+
+    Returns
+    -------
+    (lam, xs, stability, fold_indices, bifurcation_rows)
+        The new point lists, a StabilityResult for them, and the fold indices
+        and bifurcation records with every index shifted.
     """
     inserts = sorted((b for b in stab.bifurcations if b["kind"] != "fold"), key=lambda b: b["index"])
     n_ins = np.zeros(len(lam) + 1, dtype=int)
@@ -131,7 +174,31 @@ def insert_bifurcations(system, lam, xs, stab, fold_idx, options: StabilityOptio
 
 
 def stability_of_points(system, lam, xs, fold_idx, options, copts, should_stop, breaks):
-    """Labels, multipliers and inserted bifurcation points; None when interrupted."""
+    """Labels, multipliers and inserted bifurcation points; None when interrupted.
+
+    :func:`branch_stability` followed by :func:`insert_bifurcations`.
+
+    Parameters
+    ----------
+    system : System
+        The harmonic-balance system (:func:`hbcont.build_system`) whose solutions are analysed.
+    lam : sequence of float
+    xs : sequence of arrays
+    fold_idx : sequence of int
+        As for :func:`branch_stability`.
+    options : StabilityOptions or None
+        None: the defaults.
+    copts : ContinuationOptions
+        The corrector settings of the location on the chord.
+    should_stop : callable or None
+    breaks : sequence of int
+        Indices where disconnected pieces start.
+
+    Returns
+    -------
+    tuple or None
+        What :func:`insert_bifurcations` returns.
+    """
     sopts = options or StabilityOptions()
     stab = branch_stability(system, lam, xs, fold_idx, sopts, copts, should_stop=should_stop, breaks=breaks)
     if stab is None:
@@ -140,7 +207,21 @@ def stability_of_points(system, lam, xs, fold_idx, options, copts, should_stop, 
 
 
 def attach_stability(branch: Branch, stab: StabilityResult, bif_rows) -> Branch:
-    """Store the labels, multipliers and bifurcation table on ``branch`` (in place; returned)."""
+    """Store the labels, multipliers and bifurcation table on ``branch`` (in place).
+
+    Parameters
+    ----------
+    branch : Branch
+    stab : StabilityResult
+        Labels (k,) and multipliers (k, n) for the branch's points.
+    bif_rows : list of dict
+        Bifurcation records (index, lam, kind, status, precision).
+
+    Returns
+    -------
+    Branch
+        ``branch`` itself, with ``stable``, ``multipliers`` and ``bifurcations``.
+    """
     branch.arrays["stable"] = np.asarray(stab.stable, dtype=bool)
     branch.arrays["multipliers"] = stab.multipliers
     if bif_rows:
@@ -158,7 +239,23 @@ def add_stability(system, branch: Branch, options: StabilityOptions | None = Non
 
     If ``should_stop()`` turns true during the computation the branch is
     returned without stability (``attrs["stability"]`` stays True so that a
-    resumed run computes it).
+    resumed run computes it) and a ``reached-end`` termination becomes ``user-stop``.
+
+    Parameters
+    ----------
+    system : System
+        The harmonic-balance system (:func:`hbcont.build_system`) whose solutions are analysed.
+    branch : Branch
+        A branch of solutions of ``system`` (its ``coefficients`` and ``folds``).
+    options : StabilityOptions, optional
+    continuation_options : ContinuationOptions, optional
+        The corrector settings of the location on the chord.
+    should_stop : callable, optional
+
+    Returns
+    -------
+    Branch
+        ``branch`` updated in place, or a new branch when bifurcation points were inserted.
     """
     xs = [system.from_coefficients(c) for c in branch.coefficients]
     fold_idx = [int(i) for i in branch.folds.index]

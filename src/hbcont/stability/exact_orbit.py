@@ -145,10 +145,12 @@ class ShootingResult:
 
     @property
     def converged(self) -> bool:
+        """Newton on the period map converged (the same as :attr:`success`)."""
         return self.status.success
 
     @property
     def success(self) -> bool:
+        """The status is ``converged``."""
         return self.status.success
 
     @property
@@ -158,7 +160,18 @@ class ShootingResult:
         return float(np.max(np.abs(mu))) if mu.size and np.all(np.isfinite(mu)) else float("nan")
 
     def is_stable(self, tol: float | None = None) -> bool:
-        """All |mu| <= 1 + tol (default tol: :class:`~hbcont.options.StabilityOptions`'s ``tol``)."""
+        """All |mu| <= 1 + tol.
+
+        Parameters
+        ----------
+        tol : float, optional
+            Margin of the unit circle (default: ``StabilityOptions().tol``).
+
+        Returns
+        -------
+        bool
+            False when the multipliers are unknown (nan).
+        """
         tol = StabilityOptions().tol if tol is None else tol
         return bool(self.max_modulus <= 1.0 + tol)
 
@@ -340,8 +353,21 @@ def floquet_multipliers_shooting(system_or_model, x_hb, Omega: float, *,
                                  options: ShootingOptions = ShootingOptions()) -> np.ndarray:
     """The Floquet multipliers of the exact orbit near ``x_hb``, largest modulus first.
 
-    Raises :class:`hbcont.errors.ConvergenceError` (``partial`` = the
-    :class:`ShootingResult`) when shooting does not converge.
+    Parameters
+    ----------
+    system_or_model, x_hb, Omega, options
+        As for :func:`shooting`.
+
+    Returns
+    -------
+    (n,) complex array
+
+    Raises
+    ------
+    ConvergenceError
+        When shooting does not converge (``partial`` is the :class:`ShootingResult`).
+    InputError
+        Invalid input (as :func:`shooting`).
     """
     res = shooting(system_or_model, x_hb, Omega, options=options)
     if not res.converged:
@@ -352,8 +378,26 @@ def floquet_multipliers_shooting(system_or_model, x_hb, Omega: float, *,
 def multiplier_distance(mu_a, mu_b) -> float:
     """Largest |mu_a - mu_b| after pairing the two sets optimally (Hungarian assignment).
 
-    Both arrays hold the same number of multipliers in any order; non-finite
-    entries make the distance nan.
+    Parameters
+    ----------
+    mu_a, mu_b : array_like
+        Two sets of the same number of multipliers, in any order.
+
+    Returns
+    -------
+    float
+        nan when an entry is not finite; 0 for empty sets.
+
+    Raises
+    ------
+    InputError
+        When the sets differ in size.
+
+    Examples
+    --------
+    >>> from hbcont.stability.exact_orbit import multiplier_distance
+    >>> round(multiplier_distance([1.0, 2j], [2j, 1.1]), 12)
+    0.1
     """
     a = np.asarray(mu_a, dtype=complex).ravel()
     b = np.asarray(mu_b, dtype=complex).ravel()

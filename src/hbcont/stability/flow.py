@@ -52,7 +52,27 @@ def _augmented_field(ode, fun):
 
 
 class PeriodMap:
-    """The period map of one ODE at one Omega, with the monodromy by variational equations or copies."""
+    """The period map of one ODE at one Omega, with the monodromy by variational equations or copies.
+
+    Parameters
+    ----------
+    ode : ShipODE or MDOFODE
+        The time-domain equations (:func:`hbcont.timedomain.equations.as_ode`).
+    Omega : float
+        Forcing frequency; the period is P = 2 pi / Omega.
+    options : ShootingOptions
+        Integrator, finite-difference and kink settings.
+    variational : bool
+        Monodromy from the variational equations (needs ``ode.has_jacobian``);
+        False: central or forward differences of copies (``options.fd_scheme``).
+
+    Attributes
+    ----------
+    P : float
+        The period.
+    nfev : int
+        Vector-field evaluations so far, per trajectory (k copies count k).
+    """
 
     def __init__(self, ode, Omega, options: ShootingOptions, variational: bool):
         self.ode, self.n, self.options = ode, ode.size, options
@@ -73,7 +93,19 @@ class PeriodMap:
         return traj
 
     def with_monodromy(self, s0):
-        """(Phi_P(s0), M, message); M is None on failure."""
+        """The state after one period from s0, and the monodromy matrix there.
+
+        Parameters
+        ----------
+        s0 : (n,) array
+            State at T = 0.
+
+        Returns
+        -------
+        (phi, M, message)
+            ``Phi_P(s0)`` (n,), ``M = dPhi_P/ds0`` (n, n) or None when the
+            integration failed, and the integrator's message on failure ("" otherwise).
+        """
         if self.variational:
             n = self.n
             G = np.hstack([self.kinks, np.zeros((self.kinks.shape[0], n * n))])
@@ -116,7 +148,20 @@ class PeriodMap:
         return Y[:, 0], (plus - minus) / ((2.0 if central else 1.0) * h), ""
 
     def samples(self, s0, times):
-        """States at sorted times in [0, P) (n, len(times)), from the last run if it started at s0."""
+        """States at sorted times in [0, P), from the last run if it started at s0 (else a new integration).
+
+        Parameters
+        ----------
+        s0 : (n,) array
+            State at T = 0.
+        times : (k,) array
+            Sorted times in [0, P).
+
+        Returns
+        -------
+        (n, k) array, or None
+            None when a new integration fails.
+        """
         if self.last is not None and np.array_equal(self.last[0], s0) and self.last[1].success:
             return self.last[1].at(times, self.last[2])
         traj = integrate(self.fun, (0.0, self.P), s0, _settings(self.ode, self.options, False),

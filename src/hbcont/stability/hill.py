@@ -56,7 +56,26 @@ def _toeplitz(h: np.ndarray, H: int) -> np.ndarray:
 
 
 def hill_matrix(psys: PeriodicLinearSystem, H: int) -> np.ndarray:
-    """The Hill matrix of size n (2H+1) (blocks ordered j = -H..H)."""
+    """The complex Hill matrix of size n (2H+1), blocks ordered j = -H..H.
+
+    ``lambda S_j = sum_l A_{j-l} S_l - i j Omega S_j`` (module docstring).
+
+    Parameters
+    ----------
+    psys : PeriodicLinearSystem
+        The variational system ``s' = A(t) s`` (:mod:`hbcont.hb.variational`).
+    H : int
+        Harmonics of the truncation; ``psys.h`` must hold coefficients up to 2H.
+
+    Returns
+    -------
+    (n (2H+1), n (2H+1)) complex array
+
+    Raises
+    ------
+    ValueError
+        When ``psys`` has fewer than 2H+1 coefficients.
+    """
     if psys.h.shape[1] < 2 * H + 1:
         raise ValueError(f"harmonics: {H} needs coefficients up to {2 * H}; the system has {psys.h.shape[1] - 1}")
     n = psys.n
@@ -101,6 +120,23 @@ def hill_matrix_real(psys: PeriodicLinearSystem, H: int) -> np.ndarray:
     ``lambda P = (I x A0 + sum_j T(h_j) x B_j R_j^T - Omega D x I) P`` where
     T(h) is the real matrix of "multiply by h(theta) and project" and D the
     derivative; real arithmetic makes the eigen-solve about four times cheaper.
+
+    Parameters
+    ----------
+    psys : PeriodicLinearSystem
+        The variational system ``s' = A(t) s`` (:mod:`hbcont.hb.variational`).
+    H : int
+        Harmonics of the truncation (<= half the coefficients of ``psys.h``).
+
+    Returns
+    -------
+    (n (2H+1), n (2H+1)) array
+        Rows and columns ordered coefficient-major: ``[a0 block, a1 block, b1 block, ...]``, n states each.
+
+    Raises
+    ------
+    ValueError
+        When ``psys`` has fewer than 2H+1 coefficients.
     """
     if psys.h.shape[1] < 2 * H + 1:
         raise ValueError(f"harmonics: {H} needs coefficients up to {2 * H}; the system has {psys.h.shape[1] - 1}")
@@ -122,12 +158,33 @@ def hill_matrix_real(psys: PeriodicLinearSystem, H: int) -> np.ndarray:
 
 
 def hill_matrices_real(A0, B, R, h, Omega, H: int) -> np.ndarray:
-    """:func:`hill_matrix_real` for a stack of P systems at once, shape (P, n (2H+1), n (2H+1)).
+    """:func:`hill_matrix_real` for a stack of P systems at once.
 
-    ``A0`` (P, n, n), ``B`` and ``R`` (P, terms, n), ``h`` (P, terms, >= 2H+1)
-    complex, ``Omega`` (P,).  The same matrix, element for element:
+    The same matrix, element for element:
     ``I x A0 + sum_j T(h_j) x B_j R_j^T - Omega D x I`` (T as in
     :func:`hill_matrix_real`), built with batched products instead of a loop.
+
+    Parameters
+    ----------
+    A0 : (P, n, n) array
+        Constant parts.
+    B, R : (P, terms, n) arrays
+        The rank-one terms B_j h_j(t) R_j^T.
+    h : (P, terms, >= 2H+1) complex array
+        Their Fourier coefficients h_m, m >= 0.
+    Omega : (P,) array
+        Frequencies.
+    H : int
+        Harmonics of the truncation.
+
+    Returns
+    -------
+    (P, n (2H+1), n (2H+1)) array
+
+    Raises
+    ------
+    ValueError
+        When ``h`` has fewer than 2H+1 coefficients.
     """
     A0, B, R = np.asarray(A0, float), np.asarray(B, float), np.asarray(R, float)
     h = np.asarray(h)
@@ -221,7 +278,20 @@ def is_half_wave_symmetric(psys: PeriodicLinearSystem, tol: float = SYMMETRY_TOL
 
     That is the case for an orbit with odd harmonics only under an odd force
     law (f' is even): the Hill matrix then decouples into the even- and the
-    odd-harmonic subspaces, which hold copies of the same multipliers.
+    odd-harmonic subspaces, which hold copies of the same multipliers, and A(t)
+    has period T/2.
+
+    Parameters
+    ----------
+    psys : PeriodicLinearSystem
+        The variational system ``s' = A(t) s`` (:mod:`hbcont.hb.variational`).
+    tol : float
+        Odd coefficients below this fraction of the largest |h_m| count as zero
+        (default ``SYMMETRY_TOL`` = 1e-12).
+
+    Returns
+    -------
+    bool
     """
     scale = np.max(np.abs(psys.h)) if psys.h.size else 0.0
     return psys.h.shape[1] > 1 and np.max(np.abs(psys.h[:, 1::2]), initial=0.0) <= tol * max(scale, TINY)
@@ -237,12 +307,33 @@ def _odd_rows(H: int, n: int) -> np.ndarray:
 
 def floquet_exponents(psys: PeriodicLinearSystem, H: int, sorting: str = "imaginary",
                       symmetric: bool | None = None) -> np.ndarray:
-    """The n Floquet exponents (time units of the model), sorted by real part, largest first.
+    """The n Floquet exponents by Hill's method, sorted by real part, largest first.
 
-    ``symmetric`` (default: detected by :func:`is_half_wave_symmetric`) solves
-    only the odd-harmonic block of the Hill matrix (half the size, about an
-    eighth of the eigen-solve's cost), which holds one copy of every exponent
-    (the even block holds the same ones shifted by i Omega, worse truncated).
+    Picks one copy per exponent from the Hill spectrum (module docstring).
+
+    Parameters
+    ----------
+    psys : PeriodicLinearSystem
+        The variational system ``s' = A(t) s`` (:mod:`hbcont.hb.variational`).
+    H : int
+        Harmonics of the Hill matrix (H_s <= the orbit's H).
+    sorting : {"imaginary", "symmetry"}
+        Pick by the smallest |Im lambda| (default) or by eigenvectors centred on
+        the central harmonic.
+    symmetric : bool, optional
+        Solve only the odd-harmonic block (half the size, about an eighth of the
+        eigen-solve's cost), which holds one copy of every exponent; default:
+        detected by :func:`is_half_wave_symmetric`.
+
+    Returns
+    -------
+    (n,) complex array
+        Exponents lambda [1 / time unit of the model] (defined modulo i Omega).
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``sorting``, or too few coefficients for H.
     """
     n = psys.n
     M = hill_matrix_real(psys, H)
@@ -293,8 +384,22 @@ def floquet_exponents_batch(systems, H: int, sorting: str = "imaginary") -> list
     The Hill matrices are built and their eigenvalues computed as one stack
     (no Python loop per point); the picking rule is the same.  A system whose
     picked exponents contain a possible shifted copy (see
-    :func:`_has_shifted_pair`) goes through :func:`floquet_exponents` (its
-    eigenvector test), as does every system with ``sorting="symmetry"``.
+    :func:`_has_shifted_pair`) goes through the eigenvector test of
+    :func:`floquet_exponents`, as does every system with ``sorting="symmetry"``.
+
+    Parameters
+    ----------
+    systems : sequence of PeriodicLinearSystem
+        All with the same n and number of terms.
+    H : int
+        Harmonics of the Hill matrices.
+    sorting : {"imaginary", "symmetry"}
+        As for :func:`floquet_exponents` (default ``"imaginary"``).
+
+    Returns
+    -------
+    list of (n,) complex arrays
+        One per system, in order.
     """
     systems = list(systems)
     if not systems:
@@ -333,5 +438,37 @@ def floquet_exponents_batch(systems, H: int, sorting: str = "imaginary") -> list
 
 
 def floquet_multipliers(psys: PeriodicLinearSystem, H: int, sorting: str = "imaginary") -> np.ndarray:
-    """``exp(lambda T)`` for the picked exponents, largest modulus first."""
+    """Floquet multipliers ``mu = exp(lambda T)`` of the picked exponents, largest modulus first (T = 2 pi / Omega).
+
+    Parameters
+    ----------
+    psys : PeriodicLinearSystem
+        The variational system ``s' = A(t) s`` (:mod:`hbcont.hb.variational`).
+    H : int
+        Harmonics of the Hill matrix.
+    sorting : {"imaginary", "symmetry"}
+        As for :func:`floquet_exponents`.
+
+    Returns
+    -------
+    (n,) complex array
+        Stable when every |mu| <= 1 (up to ``StabilityOptions.tol``).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from hbcont.hb.mdof_residual import MDOFHarmonicBalance
+    >>> from hbcont.models.mdof import duffing
+    >>> from hbcont.solvers.newton import newton
+    >>> from hbcont.stability.hill import floquet_multipliers
+    >>> from hbcont.stability.monodromy import monodromy_multipliers
+    >>> hb = MDOFHarmonicBalance(duffing(), 5)                  # c = 0.04, at Omega = 0.5
+    >>> x = newton(lambda z: hb.linearize(z, 0.5, False)[:2], hb.initial_guess(0.5)).x
+    >>> psys = hb.variational_system(x, 0.5)
+    >>> mu = floquet_multipliers(psys, 5)
+    >>> np.abs(mu).round(6)                                      # a complex pair, |mu| = exp(-c T / 2)
+    array([0.777768, 0.777768])
+    >>> bool(np.max(np.abs(np.sort_complex(mu) - np.sort_complex(monodromy_multipliers(psys)))) < 1e-4)
+    True
+    """
     return np.exp(floquet_exponents(psys, H, sorting) * psys.period)

@@ -88,15 +88,37 @@ def locate_stability_change(system, omega_a: float, x_a, omega_b: float, x_b, *,
 
     Bisection in Omega on ``max |mu| - 1`` of :func:`shooting`, each trial
     point the harmonic-balance solution at that Omega (Newton from the chord
-    between the two points, so the segment must not contain a fold).
+    between the two points, so the segment must not contain a fold): the
+    independent cross-check of :func:`locate_on_chord`.
+
+    Parameters
+    ----------
+    system : System or harmonic-balance residual
+        As for :func:`~hbcont.stability.exact_orbit.shooting`.
+    omega_a, omega_b : float
+        The two frequencies (different).
+    x_a, x_b : arrays
+        The harmonic-balance solutions there.
+    options : ShootingOptions
+        Shooting settings (default ``ShootingOptions()``).
+    omega_tol : float
+        Bracket width at which the bisection stops (default 1e-6).
+    newton_options : NewtonOptions, optional
+        Newton of the trial points.
 
     Returns
     -------
-    dict with ``omega`` (midpoint of the final bracket), ``bracket``
-    (Omega_lo, Omega_hi), ``status`` ("located" when the bracket is below
-    ``omega_tol``, "no-sign-change", "newton-failed" or "shooting-failed"),
-    ``kind`` (:func:`crossing_kind` on the unstable side), ``multipliers``
-    (of the unstable side), ``evaluations`` and ``runtime`` [s].
+    dict
+        ``omega`` (midpoint of the final bracket), ``bracket``
+        (Omega_lo, Omega_hi), ``status`` ("located" when the bracket is below
+        ``omega_tol``, "no-sign-change", "newton-failed" or "shooting-failed"),
+        ``kind`` (:func:`crossing_kind` on the unstable side), ``multipliers``
+        (of the unstable side), ``evaluations`` and ``runtime`` [s].
+
+    Raises
+    ------
+    InputError
+        Non-finite or equal frequencies, or ``omega_tol <= 0``.
     """
     real("omega_a", omega_a, "use a finite frequency")
     real("omega_b", omega_b, "use a finite frequency")

@@ -1,4 +1,4 @@
-"""Monodromy matrix of the variational equations by Gauss–Legendre collocation.
+"""Monodromy matrix of the variational equations by a fourth-order one-step method (RK4 or Gauss–Legendre).
 
 Hill's method needs a copy of every Floquet exponent in its truncated
 spectrum near the fundamental strip |Im lambda| <= Omega/2.  When a natural
@@ -35,12 +35,32 @@ RK4_DENOMINATOR = 6.0
 
 
 def mean_matrix(psys: PeriodicLinearSystem) -> np.ndarray:
-    """A0 + sum_j B_j h_j0 R_j^T: the time average of A(t)."""
+    """A0 + sum_j B_j h_j0 R_j^T: the time average of A(t).
+
+    Parameters
+    ----------
+    psys : PeriodicLinearSystem
+        The variational system ``s' = A(t) s`` (:mod:`hbcont.hb.variational`).
+
+    Returns
+    -------
+    (n, n) array
+    """
     return psys.A0 + np.einsum("j,ja,jb->ab", np.real(psys.h[:, 0]), psys.B, psys.R)
 
 
 def fastest_frequency(psys: PeriodicLinearSystem) -> float:
-    """Largest |Im| of the eigenvalues of the mean system (rad per time unit)."""
+    """Largest |Im| of the eigenvalues of the mean system (rad per time unit).
+
+    Parameters
+    ----------
+    psys : PeriodicLinearSystem
+        The variational system ``s' = A(t) s`` (:mod:`hbcont.hb.variational`).
+
+    Returns
+    -------
+    float
+    """
     return float(np.max(np.abs(np.linalg.eigvals(mean_matrix(psys)).imag), initial=0.0))
 
 
@@ -63,13 +83,38 @@ def _ordered_product(P):
 
 def monodromy(psys: PeriodicLinearSystem, steps: int | None = None, phase_step: float = 0.25,
               min_steps: int = 64, method: str = "rk4", span: float | None = None) -> np.ndarray:
-    """The monodromy matrix Phi(T) of ``s' = A(t) s``, T = 2 pi / Omega (or the transition
-    matrix over ``span`` from t = 0, e.g. T/2).
+    """The monodromy matrix Phi(T) of ``s' = A(t) s``, T = 2 pi / Omega.
+
+    Or the transition matrix over ``span`` from t = 0 (e.g. T/2).
 
     ``method="rk4"`` (default): the classical Runge–Kutta step matrix, built for
     all steps at once by batched products (A at the step ends and midpoints);
     ``"gauss"``: two-stage Gauss–Legendre collocation (A-stable, one batched
     solve).  Both are fourth order; the step satisfies h w_max <= phase_step.
+
+    Parameters
+    ----------
+    psys : PeriodicLinearSystem
+        The variational system ``s' = A(t) s`` (:mod:`hbcont.hb.variational`).
+    steps : int, optional
+        Number of equal steps (default: from ``phase_step`` and ``min_steps``).
+    phase_step : float
+        Largest h w, w the fastest frequency of the mean system and of the
+        coefficients (default 0.25 rad, ``StabilityOptions.monodromy_phase_step``).
+    min_steps : int
+        At least this many steps (default 64).
+    method : {"rk4", "gauss"}
+    span : float, optional
+        Integrate over [0, span] instead of one period (e.g. T/2).
+
+    Returns
+    -------
+    (n, n) array
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``method``.
     """
     n = psys.n
     span = psys.period if span is None else float(span)
@@ -105,9 +150,22 @@ def monodromy_multipliers(psys: PeriodicLinearSystem, half_period: bool | None =
     When every coefficient h_j(theta) has even harmonics only (a half-wave symmetric
     orbit under odd force laws: :func:`hbcont.stability.hill.is_half_wave_symmetric`),
     A(t) has period T/2, so Phi(T) = Phi(T/2)^2 and the multipliers are the squares
-    of the eigenvalues of Phi(T/2): half the integration (``half_period``, default
-    detected).  A multiplier -1 of the half map (symmetry breaking) becomes +1 of the
-    full one, and +-i becomes -1 (period doubling), as they should.
+    of the eigenvalues of Phi(T/2): half the integration.  A multiplier -1 of the
+    half map (symmetry breaking) becomes +1 of the full one, and +-i becomes -1
+    (period doubling), as they should.
+
+    Parameters
+    ----------
+    psys : PeriodicLinearSystem
+        The variational system ``s' = A(t) s`` (:mod:`hbcont.hb.variational`).
+    half_period : bool, optional
+        Use the half-period map (default: detected).
+    **kwargs
+        ``steps``, ``phase_step``, ``min_steps``, ``method`` of :func:`monodromy`.
+
+    Returns
+    -------
+    (n,) complex array
     """
     if half_period is None:
         from .hill import is_half_wave_symmetric

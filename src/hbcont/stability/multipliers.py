@@ -18,20 +18,66 @@ from .monodromy import fastest_frequency, mean_matrix, monodromy_multipliers
 
 
 def hill_harmonics(system, options: StabilityOptions, n_states: int) -> int:
-    """H_s of the Hill matrix: the requested (or the solution's) H, capped by ``options.max_size``."""
+    """H_s of the Hill matrix: the requested (or the solution's) H, capped by ``options.max_size``.
+
+    Parameters
+    ----------
+    system : System
+        Supplies the solution's H (``system.harmonics``).
+    options : StabilityOptions
+        ``harmonics`` (None: the solution's H) and ``max_size``.
+    n_states : int
+        State size n of the variational system.
+
+    Returns
+    -------
+    int
+        ``min(H, max(1, (max_size // n - 1) // 2))``.
+    """
     H = system.harmonics if options.harmonics is None else options.harmonics
     cap = max(1, (options.max_size // max(n_states, 1) - 1) // 2)
     return int(min(H, cap))
 
 
 def check_options(options):
-    """``options`` must be a :class:`StabilityOptions`."""
+    """Check that ``options`` is a :class:`StabilityOptions`.
+
+    Parameters
+    ----------
+    options : object
+
+    Raises
+    ------
+    InputError
+        For anything else.
+    """
     if not isinstance(options, StabilityOptions):
         raise InputError("stability_options", type(options).__name__, "pass a hbcont.options.StabilityOptions")
 
 
 def choose_method(system, psys, Hs: int, options: StabilityOptions) -> str:
-    """``options.method``, with "auto" resolved for this point (see :class:`StabilityOptions`)."""
+    """``options.method``, with "auto" resolved for this point (see :class:`StabilityOptions`).
+
+    "auto" gives ``"hill"`` for orbits with fewer than ``monodromy_min_harmonics``
+    harmonics, and otherwise where the fastest natural frequency of the mean
+    system is at most (H_s + 1/2) Omega / hill_margin (a Gershgorin bound decides
+    first when it can); ``"monodromy"`` elsewhere.
+
+    Parameters
+    ----------
+    system : System
+        Supplies the solution's H.
+    psys : PeriodicLinearSystem
+        The point's variational system.
+    Hs : int
+        Harmonics of the Hill matrix (:func:`hill_harmonics`).
+    options : StabilityOptions
+
+    Returns
+    -------
+    str
+        ``"hill"`` or ``"monodromy"``.
+    """
     method = options.method
     if method != "auto":
         return method
@@ -56,9 +102,27 @@ def points_multipliers(system, xs, lams, options: StabilityOptions, should_stop=
     built and eigen-solved as stacks of up to ``options.hill_chunk`` (the Python
     cost per point is what dominates small systems).
 
+    Parameters
+    ----------
+    system : System
+        The harmonic-balance system (:func:`hbcont.build_system`) whose solutions are analysed.
+    xs : sequence of arrays
+        The solutions (the system's unknowns).
+    lams : sequence of float
+        Their frequencies Omega.
+    options : StabilityOptions
+    should_stop : callable, optional
+        ``should_stop() -> bool``, polled at every point.
+
     Returns
     -------
-    list of complex arrays, or None when ``should_stop()`` becomes true (polled at every point).
+    list of complex arrays, or None
+        One (n,) array per point; None when ``should_stop()`` became true.
+
+    Raises
+    ------
+    InputError
+        When ``options`` is not a :class:`StabilityOptions`.
     """
     check_options(options)
     H = system.harmonics if options.harmonics is None else options.harmonics
@@ -86,7 +150,41 @@ def points_multipliers(system, xs, lams, options: StabilityOptions, should_stop=
 
 
 def point_multipliers(system, x, lam, options: StabilityOptions):
-    """Floquet multipliers of one solution (Hill's method or the monodromy matrix, ``options.method``)."""
+    """Floquet multipliers of one solution (Hill's method or the monodromy matrix, ``options.method``).
+
+    Parameters
+    ----------
+    system : System
+        The harmonic-balance system (:func:`hbcont.build_system`) whose solutions are analysed.
+    x : array
+        The solution (the system's unknowns).
+    lam : float
+        Its frequency Omega.
+    options : StabilityOptions
+
+    Returns
+    -------
+    (n,) complex array
+        Largest modulus first; n is the state size of the variational system
+        (2 ndof for MDOF models; 2 + 2 n_kept_modes for the ship).
+
+    Raises
+    ------
+    InputError
+        When ``options`` is not a :class:`StabilityOptions`.
+
+    Examples
+    --------
+    >>> import hbcont
+    >>> from hbcont.options import StabilityOptions
+    >>> from hbcont.stability.multipliers import is_stable, point_multipliers
+    >>> system = hbcont.build_system("studies/examples/duffing.toml")       # H = 5
+    >>> points = hbcont.solve("studies/examples/duffing.toml", 1.5, stability=False)
+    >>> opts = StabilityOptions()
+    >>> [is_stable(point_multipliers(system, system.from_coefficients(c), 1.5, opts), opts)
+    ...  for c in points.coefficients]                                       # the middle branch is unstable
+    [True, False, True]
+    """
     check_options(options)
     H = system.harmonics if options.harmonics is None else options.harmonics
     psys = system.variational_system(x, lam, 2 * H, mode_cutoff=options.mode_cutoff)
@@ -97,7 +195,18 @@ def point_multipliers(system, x, lam, options: StabilityOptions):
 
 
 def stack_multipliers(mus) -> np.ndarray:
-    """Multipliers of several points as one (n, k) array, padded with nan (k may vary along a branch)."""
+    """Multipliers of several points as one (npts, k) array, padded with nan (k may vary along a branch).
+
+    Parameters
+    ----------
+    mus : sequence of 1-D arrays
+        The multipliers of each point.
+
+    Returns
+    -------
+    (npts, k) complex array
+        k the largest count; missing entries are nan.
+    """
     k = max((np.size(m) for m in mus), default=0)
     out = np.full((len(mus), k), np.nan, dtype=complex)
     for i, m in enumerate(mus):
@@ -106,7 +215,18 @@ def stack_multipliers(mus) -> np.ndarray:
 
 
 def is_stable(mu, options: StabilityOptions) -> bool:
-    """All |mu| <= 1 + tol."""
+    """All |mu| <= 1 + tol (``options.tol``).
+
+    Parameters
+    ----------
+    mu : array
+        Floquet multipliers of one point.
+    options : StabilityOptions
+
+    Returns
+    -------
+    bool
+    """
     return bool(np.max(np.abs(mu)) <= 1.0 + options.tol)
 
 
