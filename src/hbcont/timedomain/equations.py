@@ -62,8 +62,19 @@ from .signals import fourier_coefficients, periodic_peak
 def as_ode(system):
     """The time-domain equations of a model: :class:`ShipODE` or :class:`MDOFODE`.
 
-    ``system`` may be a :class:`ShipModel`, an :class:`MDOFModel` or already
-    one of the two ODE classes (returned unchanged).
+    Parameters
+    ----------
+    system : ShipModel, MDOFModel, ShipODE or MDOFODE
+        A model, or one of the two ODE classes (returned unchanged).
+
+    Returns
+    -------
+    ShipODE or MDOFODE
+
+    Raises
+    ------
+    TypeError
+        For any other object.
     """
     if isinstance(system, (ShipODE, MDOFODE)):
         return system

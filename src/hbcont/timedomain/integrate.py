@@ -25,7 +25,25 @@ MAX_SEGMENTS = 1000
 
 
 def ivp_settings(ode, method, rtol, atol, max_step) -> dict:
-    """Keyword arguments for solve_ivp: tolerances, and the Jacobian for implicit methods."""
+    """Keyword arguments for solve_ivp: tolerances, and the Jacobian for implicit methods.
+
+    Implicit methods (Radau, BDF, LSODA) get ``jac`` when ``ode.has_jacobian``,
+    else ``vectorized=True`` (a finite-difference Jacobian in one call).
+
+    Parameters
+    ----------
+    ode : ShipODE or MDOFODE
+    method : str
+        A solve_ivp method (:data:`hbcont.options.METHODS`).
+    rtol, atol : float
+        Tolerances.
+    max_step : float
+        Largest step (time units of the model); inf leaves it to solve_ivp.
+
+    Returns
+    -------
+    dict
+    """
     kw = {"method": method, "rtol": rtol, "atol": atol}
     if np.isfinite(max_step):
         kw["max_step"] = max_step
@@ -38,7 +56,20 @@ def ivp_settings(ode, method, rtol, atol, max_step) -> dict:
 
 
 def frequency_field(ode, Omega: float):
-    """``fun(T, s)`` for solve_ivp with the load ``Re(A(Omega) e^{i Omega T})`` at fixed Omega."""
+    """``fun(T, s)`` for solve_ivp with the load ``Re(A(Omega) e^{i Omega T})`` at fixed Omega.
+
+    Parameters
+    ----------
+    ode : ShipODE or MDOFODE
+        Supplies ``forcing(Omega)`` and ``rhs(s, load)``.
+    Omega : float
+        Forcing frequency (nondimensional encounter frequency for the ship).
+
+    Returns
+    -------
+    callable
+        ``fun(T, s) -> ds/dT``, T in the model's time units, s of shape (size,) or (size, k).
+    """
     A = np.array(ode.forcing(Omega), dtype=complex)
     Ar, Ai = A.real.copy(), A.imag.copy()
 
@@ -100,8 +131,19 @@ class Integration:
     pieces: list = field(default_factory=list, repr=False)
 
     def at(self, times, rows) -> np.ndarray:
-        """Components ``rows`` of the state at sorted times inside the span, (len(rows), len(times));
-        needs ``dense=True``."""
+        """Components ``rows`` of the state at sorted times inside the span (needs ``dense=True``).
+
+        Parameters
+        ----------
+        times : (k,) array
+            Sorted times in the integrated span.
+        rows : sequence of int
+            State components to return.
+
+        Returns
+        -------
+        (len(rows), k) array
+        """
         out = np.empty((len(rows), len(times)))
         ends = np.array([p[1] for p in self.pieces])
         which = np.minimum(np.searchsorted(ends, times, side="right"), len(self.pieces) - 1)

@@ -97,10 +97,21 @@ class MDOFODE:
     # ------------------------------------------------------------ forcing
     @property
     def n_load(self) -> int:
+        """Length of the load vector (one force per DOF)."""
         return self.n_dof
 
     def forcing(self, Omega: float) -> np.ndarray:
-        """Complex force amplitude F (does not depend on Omega), shape (ndof,)."""
+        """Complex force amplitude F (it does not depend on Omega).
+
+        Parameters
+        ----------
+        Omega : float
+            Forcing frequency (unused).
+
+        Returns
+        -------
+        (ndof,) complex array
+        """
         return self.model.force
 
     load = staticmethod(ShipODE.load)
@@ -114,13 +125,36 @@ class MDOFODE:
         return out
 
     def element_forces(self, S):
-        """Forces of the displacement and velocity elements at states (size, k): two (e, k) arrays."""
+        """Forces f_e(u_e) of the displacement and velocity elements at states.
+
+        Parameters
+        ----------
+        S : (size,) or (size, k) array
+            States ``[y, y']``.
+
+        Returns
+        -------
+        (Fd, Fv)
+            Two arrays (e_d, k) and (e_v, k), one row per displacement / velocity element.
+        """
         n = self.n_dof
         S = np.asarray(S).reshape(self.size, -1)
         return self._forces(self._laws_d, self._Dd @ S[:n]), self._forces(self._laws_v, self._Dv @ S[n:])
 
     def rhs(self, s, load):
-        """Time derivative of the state ``[y, y']``; ``load`` is the force Re(F e^{i theta}) (ndof,)."""
+        """Time derivative of the state ``[y, y']``.
+
+        Parameters
+        ----------
+        s : (size,) or (size, k) array
+            State(s).
+        load : (ndof,) array
+            The external force Re(F e^{i theta}) at the current time.
+
+        Returns
+        -------
+        array, the shape of ``s``
+        """
         n = self.n_dof
         S = s.reshape(self.size, -1)
         y, v = S[:n], S[n:]
@@ -135,7 +169,16 @@ class MDOFODE:
         return out.reshape(s.shape)
 
     def jacobian(self, s) -> np.ndarray:
-        """d(ds/dT)/ds at one state, (size, size); finite when :attr:`has_jacobian`."""
+        """d(ds/dt)/ds at one state; finite when :attr:`has_jacobian` (every element slope bounded).
+
+        Parameters
+        ----------
+        s : (size,) array
+
+        Returns
+        -------
+        (size, size) array
+        """
         n = self.n_dof
         s = np.asarray(s, dtype=float).reshape(self.size)
         J = np.zeros((self.size, self.size))
@@ -176,16 +219,42 @@ class MDOFODE:
         return int(self._coords.shape[0])
 
     def output(self, S) -> np.ndarray:
-        """Element coordinates u = Cd y from states (size, k), shape (m, k)."""
+        """Element coordinates u = Cd y from states.
+
+        Parameters
+        ----------
+        S : (size, k) array
+
+        Returns
+        -------
+        (m, k) array
+        """
         return self._coords @ np.asarray(S)[:self.n_dof]
 
     def observables(self, T, S, Omega: float, coefficients: np.ndarray) -> dict:
         """Amplitude, peak and power flow over one period of N equidistant samples.
 
-        ``amplitude`` and ``peak`` refer to the first element coordinate (as
-        in :class:`hbcont.api.MDOFSystem`); ``P_in = <Re(F e^{i Omega t}) . y'>``,
-        ``P_a = <sum_e f_e(u_e) c_e^T y'>``, ``P_fluid = <y'^T C y'>``,
-        ``balance = (P_in - P_a - P_fluid) / |P_in|`` (physical power units).
+        ``amplitude`` and ``peak`` refer to the first element coordinate (as in
+        :func:`hbcont.postprocess.power.mdof_observables`); ``P_in = <Re(F e^{i Omega t}) . y'>``,
+        ``P_a = <sum_e f_e(u_e) c_e^T y'>`` (velocity elements; springs average to zero),
+        ``P_fluid = <y'^T C y'>``, ``balance = (P_in - P_a - P_fluid) / |P_in|``
+        (physical power units).
+
+        Parameters
+        ----------
+        T : (N,) array
+            Sample times.
+        S : (size, N) array
+            States at T.
+        Omega : float
+            Forcing frequency.
+        coefficients : (m, 2H+1) or (2H+1,) array
+            Real Fourier coefficients of the element coordinates.
+
+        Returns
+        -------
+        dict of float
+            ``amplitude``, ``peak``, ``P_in``, ``P_a``, ``P_fluid``, ``balance``.
         """
         n = self.n_dof
         S = np.asarray(S, dtype=float)
@@ -209,7 +278,22 @@ class MDOFODE:
 
     # ------------------------------------------------------------ harmonic start
     def state_from_harmonics(self, y: np.ndarray, Omega: float, theta: float = 0.0) -> np.ndarray:
-        """State at phase theta from complex DOF harmonics y_k, shape (H+1, ndof)."""
+        """State at phase theta from complex DOF harmonics.
+
+        Parameters
+        ----------
+        y : (H+1, ndof) complex array
+            Harmonics y_k (``y = Re sum_k y_k e^{i k theta}``).
+        Omega : float
+            Forcing frequency (for the velocities).
+        theta : float
+            Phase of the returned state (default 0).
+
+        Returns
+        -------
+        (size,) array
+            ``[y, y']``.
+        """
         y = np.asarray(y, dtype=complex)
         k = np.arange(y.shape[0])
         e = np.exp(1j * k * theta)[:, None]
@@ -217,5 +301,18 @@ class MDOFODE:
                                np.real(np.sum(1j * k[:, None] * Omega * y * e, axis=0))])
 
     def state_from_hb(self, residual, x, Omega: float) -> np.ndarray:
-        """The t = 0 state of the solution x of an :class:`MDOFHarmonicBalance` residual."""
+        """The t = 0 state of the solution x of an :class:`MDOFHarmonicBalance` residual.
+
+        Parameters
+        ----------
+        residual : MDOFHarmonicBalance
+        x : array
+            Its solution.
+        Omega : float
+            Forcing frequency.
+
+        Returns
+        -------
+        (size,) array
+        """
         return self.state_from_harmonics(residual.linear_response(x, Omega), Omega)

@@ -115,6 +115,7 @@ class RampResult:
 
     @property
     def success(self) -> bool:
+        """The status is ``completed``."""
         return self.status.success
 
     def to_branch(self, name: str | None = None, attrs: dict | None = None) -> Branch:
@@ -126,8 +127,19 @@ class RampResult:
         ``amplitude_after``, ``index``, ``cause`` = "ramp-drop"/"ramp-rise")
         plus ``omega`` and ``resolution``.  The termination is ``reached-end``
         for a completed ramp (so ``Branch.success`` holds), else the one of the
-        :class:`RampStatus` (:attr:`RampStatus.termination`); pass the model's scales
-        (``p``, ``q``, ``Omega0``, ``power_scale``, ``config``) in ``attrs``.
+        :class:`RampStatus` (:attr:`RampStatus.termination`).
+
+        Parameters
+        ----------
+        name : str, optional
+            Branch name (default the kind).
+        attrs : dict, optional
+            Extra attributes, e.g. the model's scales (``p``, ``q``, ``Omega0``,
+            ``power_scale``) and ``config``; they override the ramp's own.
+
+        Returns
+        -------
+        Branch
         """
         kind = f"ramp-{self.direction}"
         j = self.jumps
@@ -148,7 +160,22 @@ class RampResult:
 
 @dataclass(frozen=True)
 class RampSchedule:
-    """Omega(T) = Omega_a + r T and theta(T) = Omega_a T + r T^2 / 2 on [0, T_total]."""
+    """Omega(T) = Omega_a + r T and theta(T) = Omega_a T + r T^2 / 2 on [0, T_total].
+
+    Attributes
+    ----------
+    omega_start, omega_end : float
+        Omega_a and Omega_b.
+    rate : float
+        |dOmega/dT| > 0.
+
+    Examples
+    --------
+    >>> from hbcont.timedomain.ramp import RampSchedule
+    >>> s = RampSchedule(1.0, 2.0, 1e-3)
+    >>> s.duration, s.windows, float(s.omega(500.0))
+    (1000.0, 238, 1.5)
+    """
 
     omega_start: float
     omega_end: float
@@ -156,20 +183,42 @@ class RampSchedule:
 
     @property
     def signed_rate(self) -> float:
+        """r = +-rate, positive for a ramp up."""
         return float(np.sign(self.omega_end - self.omega_start) * self.rate)
 
     @property
     def duration(self) -> float:
+        """T_total = |Omega_b - Omega_a| / rate (time units of the model)."""
         return abs(self.omega_end - self.omega_start) / self.rate
 
     def omega(self, T):
+        """The instantaneous frequency Omega(T) = Omega_a + r T.
+
+        Parameters
+        ----------
+        T : float or array
+            Time since the start of the ramp.
+        """
         return self.omega_start + self.signed_rate * T
 
     def phase(self, T):
+        """The forcing phase theta(T) = Omega_a T + r T^2 / 2 [rad].
+
+        Parameters
+        ----------
+        T : float or array
+            Time since the start of the ramp.
+        """
         return (self.omega_start + 0.5 * self.signed_rate * T) * T
 
     def time_at_phase(self, theta):
-        """Inverse of ``phase`` (Omega stays positive, so theta(T) is increasing)."""
+        """Inverse of :meth:`phase` (Omega stays positive, so theta(T) is increasing).
+
+        Parameters
+        ----------
+        theta : float or array
+            Phases [rad].
+        """
         theta = np.asarray(theta, dtype=float)
         Wa, r = self.omega_start, self.signed_rate
         return 2.0 * theta / (Wa + np.sqrt(Wa * Wa + 2.0 * r * theta))
@@ -181,7 +230,18 @@ class RampSchedule:
 
 
 def ramp_field(ode, schedule: RampSchedule):
-    """``fun(T, s)`` with the load ``Re(A(Omega(T)) e^{i theta(T)})``."""
+    """``fun(T, s)`` with the load ``Re(A(Omega(T)) e^{i theta(T)})``.
+
+    Parameters
+    ----------
+    ode : ShipODE or MDOFODE
+    schedule : RampSchedule
+
+    Returns
+    -------
+    callable
+        ``fun(T, s) -> ds/dT`` for solve_ivp.
+    """
     def fun(T, s):
         return ode.rhs(s, ode.load(ode.forcing(schedule.omega(T)), schedule.phase(T)))
 
@@ -232,6 +292,15 @@ def detect_jumps(omega, amplitude, *, slope: float = 20.0, contrast: float = 10.
     ``omega_before``, ``omega_after``, ``amplitude_before``,
     ``amplitude_after``, ``slope`` (steepest |d ln A / d Omega| of the jump)
     and ``index`` (the window after the steepest pair).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from hbcont.timedomain.ramp import detect_jumps
+    >>> omega = np.linspace(1.0, 2.0, 201)                 # an envelope that drops at Omega = 1.5
+    >>> jumps = detect_jumps(omega, np.where(omega < 1.5025, 1.0 + 0.2 * omega, 0.1))
+    >>> jumps.kind.tolist(), jumps.omega.round(6).tolist(), jumps.amplitude_after.tolist()
+    (['drop'], [1.5025], [0.1])
     """
     omega = np.asarray(omega, dtype=float)
     A = np.asarray(amplitude, dtype=float)

@@ -83,17 +83,50 @@ class ShipODE:
         return self.n_modes
 
     def forcing(self, Omega: float) -> np.ndarray:
-        """Complex modal load amplitudes gQ_n(Omega), shape (n_modes,)."""
+        """Complex modal load amplitudes gQ_n(Omega) (:meth:`hbcont.models.ship.ShipModel.wave_force`).
+
+        Parameters
+        ----------
+        Omega : float
+            Nondimensional encounter frequency.
+
+        Returns
+        -------
+        (n_modes,) complex array
+        """
         return self.model.wave_force(Omega)
 
     @staticmethod
     def load(amplitude: np.ndarray, theta: float) -> np.ndarray:
-        """``Re(A e^{i theta}) = Re A cos theta - Im A sin theta`` (real, same shape as A)."""
+        """``Re(A e^{i theta}) = Re A cos theta - Im A sin theta``.
+
+        Parameters
+        ----------
+        amplitude : complex array
+            Complex load amplitudes A (e.g. :meth:`forcing`).
+        theta : float or array
+            Forcing phase(s) [rad], broadcast against ``amplitude``.
+
+        Returns
+        -------
+        real array, the broadcast shape
+        """
         return amplitude.real * np.cos(theta) - amplitude.imag * np.sin(theta)
 
     # ------------------------------------------------------------ vector field
     def isolator_force(self, delta, ddelta):
-        """Nondimensional isolator force f(Delta, Delta') of eq. (11)."""
+        """Nondimensional isolator force ``f = 2 eta Delta'|Delta'|^(p-1) + Delta|Delta|^(q-1)`` of eq. (11).
+
+        Parameters
+        ----------
+        delta, ddelta : arrays
+            Delta and Delta' = dDelta/dT (units of a and a Omega0).
+
+        Returns
+        -------
+        array, the broadcast shape
+            f in units of M a Omega0^2.
+        """
         m = self.model
         return 2.0 * m.eta * power(ddelta, m.p) + power(delta, m.q)
 
@@ -129,10 +162,19 @@ class ShipODE:
         return self.model.p >= 1.0 and self.model.q >= 1.0
 
     def jacobian(self, s) -> np.ndarray:
-        """d(ds/dT)/ds at one state (the load does not depend on s), shape (size, size).
+        """d(ds/dT)/ds at one state (the load does not depend on s).
 
         Valid for p, q >= 1 (see :attr:`has_jacobian`); for smaller exponents
         the derivative of the power law is infinite at zero.
+
+        Parameters
+        ----------
+        s : (size,) array
+            The state ``[Delta, Delta', q, q']``.
+
+        Returns
+        -------
+        (size, size) array
         """
         m = self.model
         n = self.n_modes
@@ -170,11 +212,31 @@ class ShipODE:
         return 1
 
     def output(self, S) -> np.ndarray:
-        """The analysed coordinate Delta from states (size, k), shape (1, k)."""
+        """The analysed coordinate Delta from states.
+
+        Parameters
+        ----------
+        S : (size, k) array
+            States.
+
+        Returns
+        -------
+        (1, k) array
+        """
         return np.asarray(S)[:1]
 
     def equipment_displacement(self, S) -> np.ndarray:
-        """z = Delta + sum_n W_n(x_c) q_n from states (size, k), shape (k,)."""
+        """z = Delta + sum_n W_n(x_c) q_n from states (in units of a).
+
+        Parameters
+        ----------
+        S : (size, k) array
+            States.
+
+        Returns
+        -------
+        (k,) array
+        """
         S = np.asarray(S)
         return S[0] + self._W[:, 0] @ S[2:2 + self.n_modes]
 
@@ -238,8 +300,14 @@ class ShipODE:
             Modal harmonics q_nk (``q_n = Re sum_k q_nk e^{i k theta}``), e.g.
             ``model.modal_response(Omega, F)`` with the isolator-force harmonics F.
         Omega : float
+            Nondimensional encounter frequency (for the velocities).
         theta : float
             Phase of the returned state (0 for a start at T = 0).
+
+        Returns
+        -------
+        (size,) array
+            ``[Delta, Delta', q_0 .. q_N, q_0' .. q_N']``.
         """
         D = HarmonicBasis.to_complex(np.asarray(delta, dtype=float))
         modal = np.asarray(modal, dtype=complex)
@@ -257,9 +325,21 @@ class ShipODE:
     def state_from_hb(self, residual, x, Omega: float) -> np.ndarray:
         """The T = 0 state of a harmonic-balance solution x of ``residual`` at Omega.
 
-        ``residual`` is a ship residual with ``to_harmonics(x, Omega) -> (Delta_k, F_k)``
-        (:class:`hbcont.hb.ship_residual.ShipHarmonicBalance` or the paper's
-        first-harmonic form); the modal response follows from the force harmonics.
+        The modal response follows from the force harmonics
+        (:meth:`~hbcont.models.ship.ShipModel.modal_response`).
+
+        Parameters
+        ----------
+        residual : ShipHarmonicBalance or PaperFirstHarmonic
+            A ship residual with ``to_harmonics(x, Omega) -> (Delta_k, F_k)``.
+        x : array
+            Its solution (the residual's unknowns).
+        Omega : float
+            Nondimensional encounter frequency.
+
+        Returns
+        -------
+        (size,) array
         """
         delta, force = residual.to_harmonics(x, Omega)
         modal = self.model.modal_response(Omega, force)

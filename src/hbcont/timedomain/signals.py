@@ -10,26 +10,71 @@ PARABOLA_VERTEX = 0.125
 
 
 def power(v, e):
-    """``sign(v) |v|^e``, with the linear case kept exact."""
+    """``sign(v) |v|^e``, with the linear case kept exact.
+
+    Parameters
+    ----------
+    v : array_like
+        Samples of the argument.
+    e : float
+        The exponent, > 0.
+
+    Returns
+    -------
+    array, the shape of ``v``
+    """
     if e == 1.0:
         return v
     return np.sign(v) * np.abs(v) ** e
 
 
 def power_slope(v, e):
-    """``d/dv sign(v)|v|^e = e |v|^(e-1)`` (finite for e >= 1)."""
+    """``d/dv sign(v)|v|^e = e |v|^(e-1)`` (finite for e >= 1).
+
+    Parameters
+    ----------
+    v : array_like
+        Samples of the argument.
+    e : float
+        The exponent.
+
+    Returns
+    -------
+    array, the shape of ``v``
+        Infinite at v = 0 for e < 1; ones for e = 1.
+    """
     if e == 1.0:
         return np.ones_like(v)
     return e * np.abs(v) ** (e - 1.0)
 
 
 def odd_integer(e) -> bool:
-    """u|u|^(e-1) is the polynomial u^e (smooth) exactly for odd integers e."""
+    """u|u|^(e-1) is the polynomial u^e (smooth) exactly for odd integers e.
+
+    Parameters
+    ----------
+    e : float
+        An exponent.
+
+    Returns
+    -------
+    bool
+    """
     return float(e).is_integer() and int(e) % 2 == 1
 
 
 def time_mean(u) -> float:
-    """Mean over equidistant samples of one period (the periodic trapezoidal rule)."""
+    """Mean over equidistant samples of one period (the periodic trapezoidal rule).
+
+    Parameters
+    ----------
+    u : array_like
+        Samples of one period (without the repeated end point).
+
+    Returns
+    -------
+    float
+    """
     return float(np.mean(u))
 
 
@@ -56,7 +101,25 @@ def fourier_coefficients(u, harmonics: int) -> np.ndarray:
 
 
 def periodic_peak(u) -> float:
-    """max |u| of periodic equidistant samples, refined by a parabola through the top three."""
+    """max |u| of periodic equidistant samples, refined by a parabola through the top three.
+
+    Parameters
+    ----------
+    u : (N,) array_like
+        Samples of one period.
+
+    Returns
+    -------
+    float
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from hbcont.timedomain.signals import periodic_peak
+    >>> theta = 2 * np.pi * np.arange(16) / 16
+    >>> round(periodic_peak(np.cos(theta + 0.1)), 4)      # the largest sample alone gives 0.995
+    0.9998
+    """
     a = np.abs(np.asarray(u, dtype=float))
     j = int(np.argmax(a))
     y0, y1, y2 = a[j - 1], a[j], a[(j + 1) % a.size]

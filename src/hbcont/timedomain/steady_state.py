@@ -110,6 +110,7 @@ class SteadyStateResult:
 
     @property
     def success(self) -> bool:
+        """The status is ``converged``."""
         return self.status.success
 
     @property
@@ -126,7 +127,23 @@ class SteadyStateResult:
 # ---------------------------------------------------------------- helpers
 
 def relative_change(s_new, s_old, amplitude, scale_floor: float, atol: float) -> float:
-    """``max_i |s_new - s_old|_i / max(a_i, scale_floor max_j a_j, atol)``."""
+    """``max_i |s_new - s_old|_i / max(a_i, scale_floor max_j a_j, atol)``.
+
+    Parameters
+    ----------
+    s_new, s_old : (size,) arrays
+        Period-end states.
+    amplitude : (size,) array
+        Largest |s_i| during the period.
+    scale_floor : float
+        Components below this fraction of the largest are measured against it.
+    atol : float
+        Absolute floor of the scale.
+
+    Returns
+    -------
+    float
+    """
     scale = np.maximum(amplitude, max(scale_floor * float(np.max(amplitude)), atol))
     return float(np.max(np.abs(s_new - s_old) / scale))
 
@@ -134,10 +151,19 @@ def relative_change(s_new, s_old, amplitude, scale_floor: float, atol: float) ->
 def state_from_hb(residual, x, Omega: float) -> np.ndarray:
     """Initial state (T = 0) on the harmonic-balance orbit x of ``residual`` at Omega.
 
-    ``residual`` is a :class:`hbcont.hb.ship_residual.ShipHarmonicBalance`
-    (or the paper's first-harmonic form) or an
-    :class:`hbcont.hb.mdof_residual.MDOFHarmonicBalance`; its ``model``
-    selects the equations.
+    Parameters
+    ----------
+    residual : ShipHarmonicBalance, PaperFirstHarmonic or MDOFHarmonicBalance
+        Its ``model`` selects the equations (:func:`~hbcont.timedomain.equations.as_ode`).
+    x : array
+        The harmonic-balance solution (the residual's unknowns).
+    Omega : float
+        Forcing frequency (nondimensional encounter frequency for the ship).
+
+    Returns
+    -------
+    (size,) array
+        The state of :class:`ShipODE` or :class:`MDOFODE`.
     """
     return as_ode(residual.model).state_from_hb(residual, x, Omega)
 
