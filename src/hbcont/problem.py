@@ -40,6 +40,7 @@ def build_model(config):
     Parameters
     ----------
     config : path, dict or Config
+        Anything :func:`hbcont.config.load_config` accepts.
 
     Returns
     -------
@@ -51,6 +52,13 @@ def build_model(config):
     ------
     InputError
         An invalid config (one line naming the key).
+
+    Examples
+    --------
+    >>> import hbcont
+    >>> model = hbcont.build_model("studies/examples/duffing.toml")
+    >>> model.name, model.ndof, float(model.C[0, 0])
+    ('duffing', 1, 0.04)
     """
     cfg = load_config(config)
     s = cfg.sections
@@ -161,55 +169,214 @@ class System:
     # ------------------------------------------------------------ residual protocol
     @property
     def model(self):
+        """The model of the residual (ShipModel or MDOFModel)."""
         return self.res.model
 
     @property
     def harmonics(self) -> int:
+        """H of the harmonic balance."""
         return self.res.harmonics
 
     @property
     def n_unknowns(self) -> int:
+        """Length of the unknown vector x."""
         return self.res.n_unknowns
 
     def residual(self, x, lam):
+        """R(x, Omega) of the residual.
+
+        Parameters
+        ----------
+        x : array
+            The residual's unknowns (n_unknowns,).
+        lam : float
+            The frequency Omega (nondimensional encounter frequency for the ship).
+
+        Returns
+        -------
+        (n_unknowns,) array
+        """
         return self.res.residual(x, lam)
 
     def linearize(self, x, lam, need_lambda=True):
+        """``(R, dR/dx, dR/dOmega)``; the last is None when ``need_lambda`` is False.
+
+        Parameters
+        ----------
+        x : array
+            The residual's unknowns (n_unknowns,).
+        lam : float
+            The frequency Omega (nondimensional encounter frequency for the ship).
+        need_lambda : bool
+            Also compute dR/dOmega (default True).
+
+        Returns
+        -------
+        tuple
+        """
         return self.res.linearize(x, lam, need_lambda)
 
     def initial_guess(self, lam):
+        """One start value at Omega (the linear response).
+
+        Parameters
+        ----------
+        lam : float
+            The frequency Omega (nondimensional encounter frequency for the ship).
+
+        Returns
+        -------
+        (n_unknowns,) array
+        """
         return self.res.initial_guess(lam)
 
     def candidate_starts(self, lam):
-        """Start values (an iterable; computed lazily where expensive)."""
+        """Start values at Omega, best first (an iterable; computed lazily where expensive).
+
+        Parameters
+        ----------
+        lam : float
+            The frequency Omega (nondimensional encounter frequency for the ship).
+
+        Returns
+        -------
+        iterable of (n_unknowns,) arrays
+        """
         return self.res.candidate_starts(lam)
 
     def coefficients(self, x):
+        """The stored real coefficients ``[a0, a1, b1, ...]`` of a solution's analysed coordinates.
+
+        Parameters
+        ----------
+        x : array
+            The residual's unknowns (n_unknowns,).
+
+        Returns
+        -------
+        array
+            One row of ``Branch.coefficients``.
+        """
         return self.res.coefficients(x)
 
     def from_coefficients(self, c):
+        """Inverse of :meth:`coefficients`: the unknowns of stored coefficients.
+
+        Parameters
+        ----------
+        c : array
+            One row of ``Branch.coefficients``.
+
+        Returns
+        -------
+        (n_unknowns,) array
+        """
         return self.res.from_coefficients(c)
 
     def to_harmonics(self, x, Omega):
+        """Complex harmonics ``(U_k, F_k)`` of the analysed coordinates and of their nonlinear forces.
+
+        Parameters
+        ----------
+        x : array
+            The residual's unknowns (n_unknowns,).
+        Omega : float
+            The frequency.
+
+        Returns
+        -------
+        tuple of complex arrays
+        """
         return self.res.to_harmonics(x, Omega)
 
     def linear_response(self, x, Omega):
+        """Complex harmonics of the linear structure's coordinates: hull modes (H+1, n_modes) or every DOF (H+1, ndof).
+
+        Parameters
+        ----------
+        x : array
+            The residual's unknowns (n_unknowns,).
+        Omega : float
+            The frequency.
+
+        Returns
+        -------
+        complex array
+        """
         return self.res.linear_response(x, Omega)
 
     def variational_system(self, x, lam, m_max=None, mode_cutoff=None):
-        """Linearised equations of motion about solution x (for Hill's method and the monodromy)."""
+        """Linearised equations of motion about solution x (for Hill's method and the monodromy).
+
+        Parameters
+        ----------
+        x : array
+            The residual's unknowns (n_unknowns,).
+        lam : float
+            The frequency Omega (nondimensional encounter frequency for the ship).
+        m_max : int, optional
+            Highest Fourier coefficient of the periodic coefficients (default 2H).
+        mode_cutoff : float, optional
+            Ship only: keep the hull modes with ``Xi_n <= mode_cutoff max((H + 1) Omega, 1)``.
+
+        Returns
+        -------
+        PeriodicLinearSystem
+        """
         return self.res.variational_system(x, lam, m_max, mode_cutoff)
 
     def variational_systems(self, xs, lams, m_max=None, mode_cutoff=None) -> list:
-        """:meth:`variational_system` for many solutions (vectorised where the residual can)."""
+        """:meth:`variational_system` for many solutions (vectorised where the residual can).
+
+        Parameters
+        ----------
+        xs : sequence of arrays
+            The solutions.
+        lams : sequence of float
+            Their frequencies.
+        m_max : int, optional
+        mode_cutoff : float, optional
+            As for :meth:`variational_system`.
+
+        Returns
+        -------
+        list of PeriodicLinearSystem
+        """
         return self.res.variational_systems(xs, lams, m_max, mode_cutoff)
 
     def grazing(self, x, lam) -> list:
+        """Descriptions of the force laws with an unbounded slope whose signal grazes zero at x.
+
+        Parameters
+        ----------
+        x : array
+            The residual's unknowns (n_unknowns,).
+        lam : float
+            The frequency Omega (nondimensional encounter frequency for the ship).
+
+        Returns
+        -------
+        list of str
+            Empty when none grazes (always for the paper's closed form).
+        """
         return self.res.grazing(x, lam)
 
     def stall_note(self, x, lam) -> str:
-        """Why a step size collapsed at (x, lam) when the residual knows: a law with exponent below 1
-        grazing zero there (a sentence fragment), else ""."""
+        """Why a step size collapsed at (x, lam), when the residual knows.
+
+        Parameters
+        ----------
+        x : array
+            The residual's unknowns (n_unknowns,).
+        lam : float
+            The frequency Omega (nondimensional encounter frequency for the ship).
+
+        Returns
+        -------
+        str
+            A sentence fragment naming a law with exponent below 1 grazing zero there
+            (Newton cannot cross such a point), or "".
+        """
         found = self.grazing(x, lam)
         if not found:
             return ""
@@ -219,14 +386,36 @@ class System:
 
     # ------------------------------------------------------------ what a branch stores
     def observables_batch(self, lams, X) -> dict:
-        """Per-point arrays of the solutions X at lams (amplitude, peak, power flow, balance)."""
+        """Per-point arrays of the solutions X at lams (amplitude, peak, power flow, balance).
+
+        Parameters
+        ----------
+        lams : (k,) array_like
+            Frequencies.
+        X : (k, n_unknowns) array_like
+            The solutions.
+
+        Returns
+        -------
+        dict of (k,) arrays
+            ``amplitude``, ``peak``, ``P_in``, ``P_a``, ``P_fluid``, ``balance`` and,
+            for the ship, ``E_k`` (:mod:`hbcont.postprocess.power`; ship powers in
+            units of M a^2 Omega0^3).
+        """
         lams = np.asarray(lams, dtype=float)
         if not lams.size:
             return {k: np.zeros(0) for k in EMPTY_OBSERVABLES}
         return {k: np.asarray(v, dtype=float) for k, v in self.observer(self.res, lams, np.asarray(X)).items()}
 
     def attrs(self) -> dict:
-        """Branch attributes describing the model: harmonics, exponents, scales, hbcont version."""
+        """Branch attributes describing the model: harmonics, exponents, scales, hbcont version.
+
+        Returns
+        -------
+        dict
+            ``harmonics``, ``model``, ``Omega0``, ``power_scale``, ``hbcont_version``
+            and, for the ship, ``p`` and ``q``.
+        """
         out = {"harmonics": self.harmonics}
         out.update(self.describe(self.model))
         out["hbcont_version"] = __version__

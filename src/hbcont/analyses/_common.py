@@ -7,14 +7,41 @@ from ..options import ContinuationOptions
 
 
 def check_option_types(**pairs):
-    """Each ``name=(value, cls)``: value is None or a ``cls`` instance, else :class:`InputError`."""
+    """Check that each option argument is None or an instance of its class.
+
+    Parameters
+    ----------
+    **pairs
+        ``name=(value, cls)``: the argument's name, its value and the option class it must be.
+
+    Raises
+    ------
+    InputError
+        For the first value of another type (the message names the class to pass).
+    """
     for name, (value, cls) in pairs.items():
         if value is not None and not isinstance(value, cls):
             raise InputError(name, type(value).__name__, f"pass a hbcont.options.{cls.__name__} (or None)")
 
 
 def frequency(name: str, value) -> float:
-    """A finite frequency > 0."""
+    """``value`` as a finite frequency > 0.
+
+    Parameters
+    ----------
+    name : str
+        The argument named in the message.
+    value : object
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    InputError
+        For a non-number, a bool, a non-finite value or a value <= 0.
+    """
     allowed = "use a frequency > 0"
     v = real(name, value, allowed)
     check(name, value, v > 0, allowed)
@@ -22,13 +49,50 @@ def frequency(name: str, value) -> float:
 
 
 def choice(name: str, value, options) -> str:
-    """One of the strings ``options`` (for ``direction``, ``start``)."""
+    """``value`` if it is one of the strings ``options`` (for ``direction``, ``start``).
+
+    Parameters
+    ----------
+    name : str
+        The argument named in the message.
+    value : object
+    options : sequence of str
+
+    Returns
+    -------
+    str
+
+    Raises
+    ------
+    InputError
+        For another value.
+    """
     check(name, value, value in options, "use " + " or ".join(f'"{o}"' for o in options))
     return value
 
 
 def continuation_options(options, analysis) -> ContinuationOptions:
-    """Explicit options win; otherwise the config's analysis.max_steps / analysis.ds_max on top of the defaults."""
+    """The continuation options of a run: explicit options win, else the config's on top of the defaults.
+
+    The config contributes ``analysis.max_steps`` and ``analysis.ds_max``; a ``ds_max`` below
+    the default ``ds0`` also lowers ``ds0`` to it.
+
+    Parameters
+    ----------
+    options : ContinuationOptions or None
+        Explicit options (returned unchanged).
+    analysis : dict
+        The config's validated ``[analysis]`` section.
+
+    Returns
+    -------
+    ContinuationOptions
+
+    Raises
+    ------
+    InputError
+        When ``options`` is not a ContinuationOptions.
+    """
     if options is not None:
         if not isinstance(options, ContinuationOptions):
             raise InputError("options", type(options).__name__, "pass a hbcont.options.ContinuationOptions")
@@ -45,6 +109,21 @@ def check_result(branch, raise_on_failure: bool):
 
     A branch fails when its termination is neither a success nor a user stop
     (:attr:`hbcont.errors.Termination.failed`).
+
+    Parameters
+    ----------
+    branch : Branch
+    raise_on_failure : bool
+
+    Returns
+    -------
+    Branch
+        ``branch`` itself, when it did not fail or ``raise_on_failure`` is False.
+
+    Raises
+    ------
+    ConvergenceError
+        With ``partial = branch``.
     """
     if raise_on_failure and branch.termination is not None and branch.termination.failed:
         raise ConvergenceError(branch.message, partial=branch)

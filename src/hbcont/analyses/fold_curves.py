@@ -30,12 +30,19 @@ def fold_curves(config, param: str, value_range, *, harmonics: int | None = None
                 should_stop=None, fold_options: FoldCurveOptions | None = None, **overrides) -> list:
     """Continue every fold of the response curve in (Omega, param); locate the cusps.
 
+    Each fold satisfies ``R = 0, g = 0`` (the minimally augmented system of
+    :mod:`hbcont.continuation.fold_curve`), followed by pseudo-arclength
+    continuation in the parameter.  A cusp is a turning point of the fold curve
+    in the parameter: on one side of it the jump region exists, on the other it
+    does not.
+
     Parameters
     ----------
     config : path, dict or Config
+        The problem (:func:`hbcont.load_config`; a TOML file, a dict of sections or a Config).
     param : str
         Any numeric config key ``section.key`` (``isolator.damping``, ``isolator.q``,
-        ``wave.amplitude``, ``duffing.damping``, ...).
+        ``wave.amplitude``, ``duffing.damping``, ...), in its config units.
     value_range : (float, float)
         The window of the parameter.  Folds are collected from one-parameter
         branches at the config's value of ``param`` (clipped into the window)
@@ -43,6 +50,8 @@ def fold_curves(config, param: str, value_range, *, harmonics: int | None = None
         ``log``), since fold curves need not be connected: new jump regions can
         appear inside the window.  Every fold not already on a computed curve
         starts a new curve.
+    harmonics : int, optional
+        Override of ``analysis.harmonics``.
     log : bool, optional
         Continue in log(param); default: when the window spans a factor
         ``FoldCurveOptions.log_ratio`` (10) or more.
@@ -54,19 +63,39 @@ def fold_curves(config, param: str, value_range, *, harmonics: int | None = None
     raise_on_failure : bool
         Raise :class:`ConvergenceError` when a curve stops before both window ends (default False).
     should_stop : callable, optional
+        Polled by the traces and the continuations; True ends the search.
     fold_options : FoldCurveOptions, optional
+    **overrides
+        Other ``[analysis]`` keys.
 
     Returns
     -------
-    list of Branch of kind ``"fold-curve"``: ``omega`` and ``param_value`` along the
-    curve, ``amplitude`` (first harmonic of the first unknown coordinate),
-    ``coefficients``, and ``cusps`` (param_value, omega, amplitude, precision).
-    A cusp is a turning point of the fold curve in the parameter: on one side of
-    it the jump region exists, on the other it does not.
+    list of Branch
+        Of kind ``"fold-curve"``: ``omega`` and ``param_value`` along the
+        curve, ``amplitude`` (first harmonic of the first unknown coordinate),
+        ``coefficients``, and ``cusps`` (param_value, omega, amplitude, precision).
+        Empty when the response has no fold at any seed value.
 
-    Note: for the ship, Omega = omega_e / Omega0 with Omega0 = sqrt(K a^(q-1)/M)
+    Raises
+    ------
+    InputError
+        An unknown key, a bad window (not two different finite numbers, or not
+        positive with ``log``), or a bad option type.
+
+    Notes
+    -----
+    For the ship, Omega = omega_e / Omega0 with Omega0 = sqrt(K a^(q-1)/M)
     at each parameter value, so for q != 1 and param wave.amplitude the axis
     scales with the parameter.
+
+    Examples
+    --------
+    >>> import hbcont
+    >>> curves = hbcont.fold_curves("studies/examples/duffing.toml", "duffing.damping", (0.2, 0.3),
+    ...                             harmonics=1, seeds=0)
+    >>> c = curves[0]                          # the two folds of the jump meet in a cusp
+    >>> len(curves), c.cusps.param_value.round(4), c.cusps.omega.round(4)
+    (1, array([0.2778]), array([1.2692]))
     """
     check_option_types(options=(options, ContinuationOptions), fold_options=(fold_options, FoldCurveOptions))
     fopts = fold_options or FoldCurveOptions()

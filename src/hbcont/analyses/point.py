@@ -19,25 +19,31 @@ def solve(config, omega: float, *, x0=None, stability: bool = True, name: str = 
 
     Newton is started from ``x0`` if given, else from every candidate start
     (the linear response and, for the ship, every exact first-harmonic
-    solution); distinct converged solutions are returned sorted by norm.
+    solution; for one-coordinate MDOF models the first-harmonic amplitude
+    scan); distinct converged solutions are returned sorted by norm.
 
     Parameters
     ----------
     config : path, dict or Config
+        The problem (:func:`hbcont.load_config`; a TOML file, a dict of sections or a Config).
     omega : float
-        The frequency (nondimensional encounter frequency Omega for the ship).
+        The frequency (nondimensional encounter frequency omega_e / Omega0 for
+        the ship, the forcing frequency itself for MDOF models), > 0.
     x0 : array, optional
         A start (the system's unknowns).
     stability : bool
         Also the Floquet multipliers and labels of each solution (default True).
     name : str
+        Branch name (default ``"point"``).
     newton_options : NewtonOptions, optional
     **overrides
         ``[analysis]`` keys (harmonics, method, ...).
 
     Returns
     -------
-    Branch of kind ``"points"``
+    Branch
+        Of kind ``"points"``: one point per solution, all at ``omega``, with the
+        observables (and ``stable``, ``multipliers`` when ``stability``).
 
     Raises
     ------
@@ -45,6 +51,13 @@ def solve(config, omega: float, *, x0=None, stability: bool = True, name: str = 
         Bad config or arguments.
     ConvergenceError
         When no start converges.
+
+    Examples
+    --------
+    >>> import hbcont
+    >>> pts = hbcont.solve("studies/examples/duffing.toml", 1.5, harmonics=3)
+    >>> len(pts), pts.amplitude.round(4), pts.stable
+    (3, array([0.249 , 1.1401, 1.3744]), array([ True, False,  True]))
     """
     check_option_types(newton_options=(newton_options, NewtonOptions))
     cfg = load_config(config).with_overrides(**overrides)

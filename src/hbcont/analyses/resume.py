@@ -29,11 +29,15 @@ def resume(branch: Branch, *, options: ContinuationOptions | None = None, raise_
     options : ContinuationOptions, optional
         Default: the options stored with the branch.
     raise_on_failure : bool
+        Raise :class:`ConvergenceError` when the continued branch fails (default True).
     should_stop : callable, optional
+        Polled at every step; True stops again with ``user-stop``.
 
     Returns
     -------
     Branch
+        The stored points followed by the new ones (stability recomputed for the
+        whole branch when the stored one had it).
 
     Raises
     ------
@@ -41,6 +45,22 @@ def resume(branch: Branch, *, options: ContinuationOptions | None = None, raise_
         Not a continuation branch, or fewer than two points.
     FileFormatError
         The stored config, options or last points are unusable.
+    ConvergenceError
+        A numerical failure with ``raise_on_failure``.
+
+    Examples
+    --------
+    >>> import itertools
+    >>> import hbcont
+    >>> polls = itertools.count()                # stop after 30 steps, as an interrupt would
+    >>> part = hbcont.trace("studies/examples/duffing.toml", harmonics=1, stability=False,
+    ...                     should_stop=lambda: next(polls) >= 30)
+    >>> part.termination.value
+    'user-stop'
+    >>> whole = hbcont.resume(part)
+    >>> whole.termination.value, len(whole.folds), len(whole) == len(hbcont.trace(
+    ...     "studies/examples/duffing.toml", harmonics=1, stability=False))
+    ('reached-end', 2, True)
     """
     if not isinstance(branch, Branch):
         raise InputError("branch", type(branch).__name__, "pass a Branch (e.g. hbcont.load(path))")

@@ -21,17 +21,28 @@ def sweep(config, direction: str = "up", step: float | None = None, *, name: str
           should_stop=None, **overrides) -> Branch:
     """Naive frequency sweep (the paper's method, section 7.2.2), up or down.
 
+    Newton at each grid frequency starts from the previous solution; past a fold
+    the sweep lands on another branch (a jump, recorded in ``jumps``) or fails.
+
     Parameters
     ----------
     config : path, dict or Config
-    direction : "up" or "down"
+        The problem (:func:`hbcont.load_config`; a TOML file, a dict of sections or a Config).
+    direction : {"up", "down"}
+        From ``omega_min`` up to ``omega_max``, or back.
     step : float, optional
-        Frequency step; default ``analysis.sweep_step``.
-    options, newton_options, stability_options : optional option sets
+        Frequency step; default ``options.step`` when ``options`` is given, else
+        ``analysis.sweep_step``.
+    name : str, optional
+        Branch name (default the kind).
+    options : SweepOptions, optional
+        Step and jump test.
+    newton_options : NewtonOptions, optional
     stability : bool
         Multipliers and labels at every point (default True).
+    stability_options : StabilityOptions, optional
     raise_on_failure : bool
-        Raise :class:`ConvergenceError` (carrying the partial branch) on a numerical failure.
+        Raise :class:`ConvergenceError` (carrying the partial branch) on a numerical failure (default True).
     should_stop : callable, optional
         Polled after every point; True ends the sweep with ``user-stop``.
     **overrides
@@ -39,7 +50,22 @@ def sweep(config, direction: str = "up", step: float | None = None, *, name: str
 
     Returns
     -------
-    Branch of kind ``"sweep-up"`` or ``"sweep-down"`` with its ``jumps``.
+    Branch
+        Of kind ``"sweep-up"`` or ``"sweep-down"``, with ``newton_iterations`` and its ``jumps``.
+
+    Raises
+    ------
+    InputError
+        Bad config or arguments.
+    ConvergenceError
+        A numerical failure with ``raise_on_failure``.
+
+    Examples
+    --------
+    >>> import hbcont
+    >>> up = hbcont.sweep("studies/examples/duffing.toml", "up", 0.01, harmonics=1, stability=False)
+    >>> len(up), up.jumps.omega_before.round(3), up.jumps.omega_after.round(3)       # falls off the upper fold
+    (251, array([2.64]), array([2.65]))
     """
     choice("direction", direction, ("up", "down"))
     if step is not None:

@@ -23,7 +23,48 @@ def timesim(config, omega: float, *, harmonics: int | None = None, start: str = 
     zero); ``start="hb"`` starts from the smallest-amplitude harmonic-balance
     solution at ``omega`` (faster convergence onto that orbit).  The
     observables are those of the harmonic balance (amplitude, peak, E_k,
-    P_in, P_a, P_fluid, balance); the coefficients use the HB ordering.
+    P_in, P_a, P_fluid, balance); the coefficients use the HB ordering
+    (:func:`hbcont.timedomain.steady_state.steady_state`).
+
+    Parameters
+    ----------
+    config : path, dict or Config
+        The problem (:func:`hbcont.load_config`; a TOML file, a dict of sections or a Config).
+    omega : float
+        The frequency (nondimensional encounter frequency for the ship), > 0.
+    harmonics : int, optional
+        H of the stored coefficients (default ``analysis.harmonics``).
+    start : {"rest", "hb"}
+        Where the integration starts (default ``"rest"``).
+    options : SteadyStateOptions, optional
+        Integrator and convergence settings.
+    name : str
+        Branch name (default ``"timesim"``).
+    **overrides
+        Other ``[analysis]`` keys.
+
+    Returns
+    -------
+    Branch
+        One point; ``attrs`` hold ``periods``, ``order`` and ``start``.
+
+    Raises
+    ------
+    InputError
+        Bad config or arguments.
+    ConvergenceError
+        When no steady state is reached (``partial`` is the one-point branch,
+        analysed over the last period when one was integrated).
+
+    Examples
+    --------
+    >>> import hbcont
+    >>> from hbcont.options import SteadyStateOptions
+    >>> cfg = {"model": "duffing", "duffing": {"damping": 0.2, "cubic": 1.0, "force": 0.3},
+    ...        "analysis": {"harmonics": 3, "omega_min": 0.5, "omega_max": 3.0}}
+    >>> b = hbcont.timesim(cfg, 1.0, start="hb", options=SteadyStateOptions(tol=1e-6, rtol=1e-8, atol=1e-10))
+    >>> b.termination.value, round(float(b.amplitude[0]), 4), round(float(hbcont.solve(cfg, 1.0).amplitude[0]), 4)
+    ('reached-end', 0.7027, 0.7028)
     """
     choice("start", start, ("rest", "hb"))
     check_option_types(options=(options, SteadyStateOptions))
@@ -55,9 +96,47 @@ def ramp(config, direction: str = "up", *, rate: float | None = None, name: str 
     first frequency that continues the linear response (the branch a trace
     from there follows), or (``start="rest"``) from the steady state reached
     from rest — which can be a subharmonic orbit, and then the ramp stops with
-    a message.  Returns a Branch of kind ``"ramp-up"`` / ``"ramp-down"`` with
-    the first-harmonic envelope and the jumps found in it (the physical
-    counterpart of a naive sweep).
+    a message (:func:`hbcont.timedomain.ramp.ramp`).
+
+    Parameters
+    ----------
+    config : path, dict or Config
+        The problem (:func:`hbcont.load_config`; a TOML file, a dict of sections or a Config).
+    direction : {"up", "down"}
+        From ``omega_min`` to ``omega_max``, or back (default ``"up"``).
+    rate : float, optional
+        |dOmega/dT| per unit of the model's time (default ``RampOptions.rate``, 1e-4).
+    name : str, optional
+        Branch name (default the kind).
+    start : {"hb", "rest"}
+        Where the ramp starts (default ``"hb"``).
+    options : RampOptions, optional
+        Integrator, window and jump-detection settings.
+    **overrides
+        ``[analysis]`` keys (``omega_min``, ``omega_max``, ``harmonics``, ...).
+
+    Returns
+    -------
+    Branch
+        Of kind ``"ramp-up"`` / ``"ramp-down"``: the first-harmonic envelope,
+        one point per forcing cycle, and the jumps found in it (the physical
+        counterpart of a naive sweep).
+
+    Raises
+    ------
+    InputError
+        Bad config or arguments (also a ramp of fewer than 3 forcing cycles).
+    ConvergenceError
+        When the start does not settle or the integration fails.
+
+    Examples
+    --------
+    >>> import hbcont
+    >>> cfg = {"model": "duffing", "duffing": {"damping": 0.1, "cubic": 1.0, "force": 0.3},
+    ...        "analysis": {"harmonics": 1, "omega_min": 1.2, "omega_max": 2.2}}
+    >>> up = hbcont.ramp(cfg, "up", rate=0.01)       # a fast ramp drops well past the fold at 1.774
+    >>> up.kind, up.jumps.cause.tolist(), bool(up.jumps.omega[0] > 1.774)
+    ('ramp-up', ['ramp-drop'], True)
     """
     choice("direction", direction, ("up", "down"))
     choice("start", start, ("rest", "hb"))

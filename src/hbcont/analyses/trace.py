@@ -89,7 +89,35 @@ def trace(config, *, harmonics: int | None = None, omega_min: float | None = Non
 
 def continuation_branch(system, cfg, result, *, name, direction, opts, stability=True,
                         stability_options: StabilityOptions | None = None, should_stop=None) -> Branch:
-    """The Branch of a continuation result: points, located folds, and (``stability``) labels and bifurcations."""
+    """The Branch of a continuation result: points, located folds, and (``stability``) labels and bifurcations.
+
+    Parameters
+    ----------
+    system : System
+        The system the result was computed for.
+    cfg : Config
+        Its config (stored as the branch's ``config``).
+    result : ContinuationResult
+        What :func:`~hbcont.continuation.pieces.trace_window` or
+        :func:`~hbcont.continuation.palc.continue_branch` returned.
+    name : str
+        Branch name.
+    direction : {"up", "down"}
+        Stored for :func:`hbcont.resume`.
+    opts : ContinuationOptions
+        The options used (stored).
+    stability : bool
+        Compute multipliers, labels and bifurcations (default True).
+    stability_options : StabilityOptions, optional
+    should_stop : callable, optional
+        Polled during the stability computation; a stop leaves the branch
+        without stability and turns ``reached-end`` into ``user-stop``.
+
+    Returns
+    -------
+    Branch
+        Of kind ``"continuation"``.
+    """
     counters = dict(result.counters, points=len(result.lam))
     attrs = {"message": result.message, "config": cfg.text, "direction": direction, "counters": counters,
              "options": opts.to_dict(), "stability": bool(stability)}

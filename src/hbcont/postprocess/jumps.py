@@ -7,10 +7,21 @@ from ..branch import Table
 
 
 def jump_table(jumps, branch_amp) -> Table:
-    """The jumps of a natural-parameter sweep (:class:`hbcont.continuation.sweep.SweepJump` records) as a Table.
+    """The jumps of a natural-parameter sweep as a Table.
 
-    Columns ``omega_before``, ``omega_after``, ``amplitude_before``, ``amplitude_after``
-    (from the branch's amplitudes), ``index`` (first point after the jump) and ``cause``.
+    Parameters
+    ----------
+    jumps : list of SweepJump
+        The records of :func:`hbcont.continuation.sweep.natural_sweep`.
+    branch_amp : (n,) array
+        The sweep branch's amplitudes (one per point).
+
+    Returns
+    -------
+    Table
+        Columns ``omega_before``, ``omega_after``, ``amplitude_before``,
+        ``amplitude_after`` (from ``branch_amp``), ``index`` (first point after
+        the jump) and ``cause``; empty columns when there is no jump.
     """
     if not jumps:
         return Table.empty("omega_before", "omega_after", "amplitude_before", "amplitude_after", "index", "cause",
@@ -23,11 +34,23 @@ def jump_table(jumps, branch_amp) -> Table:
 
 
 def match_jumps(jumps: Table, folds: Table) -> Table:
-    """Add the nearest fold to each sweep jump.
+    """Add the nearest located fold to each sweep jump.
 
-    New columns: ``nearest_fold`` (Omega of the nearest located fold), ``fold_distance``
-    (0 when the fold lies inside the jump step, else its distance from the step) and
-    ``within_step`` (bool).  Ties in distance go to the fold nearest the step's middle.
+    Ties in distance go to the fold nearest the step's middle.
+
+    Parameters
+    ----------
+    jumps : Table
+        A sweep's jump table (``omega_before``, ``omega_after``, ...).
+    folds : Table
+        A continuation branch's folds (``omega``).
+
+    Returns
+    -------
+    Table
+        The jump columns plus ``nearest_fold`` (Omega of the nearest located
+        fold; nan without folds), ``fold_distance`` (0 when the fold lies inside
+        the jump step, else its distance from the step) and ``within_step`` (bool).
     """
     cols = jumps.columns
     n = len(jumps)

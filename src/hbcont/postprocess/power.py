@@ -69,6 +69,22 @@ def input_power_density(model: ShipModel, Omega: float, modal: np.ndarray, x_ove
     ``<p_in> = 1/2 Re(f_xi(x) conj(i Omega w_1(x)))`` with the nondimensional
     load of eq. (46a) and the first harmonic of the hull displacement.
     Integrating over x-bar = x / a gives <P_in> (eq. 49).
+
+    Parameters
+    ----------
+    model : ShipModel
+    Omega : float
+        Nondimensional encounter frequency.
+    modal : (H+1, n_modes) complex array
+        Modal harmonics q_nk (only k = 1 is used), e.g. from
+        :meth:`~hbcont.models.ship.ShipModel.modal_response`.
+    x_over_L : float or array_like
+        Positions x / L along the hull.
+
+    Returns
+    -------
+    array, the shape of ``x_over_L``
+        In units of M a Omega0^3 (power per unit of x / a).
     """
     f = model.wave_load_density(x_over_L, Omega)
     w1 = model.hull_displacement(x_over_L, modal[1])
@@ -78,7 +94,19 @@ def input_power_density(model: ShipModel, Omega: float, modal: np.ndarray, x_ove
 def ship_power_flow_batch(model: ShipModel, Omega: np.ndarray, delta: np.ndarray, force: np.ndarray) -> dict:
     """:func:`ship_power_flow` for many solutions at once (arrays over points).
 
-    ``Omega`` (npts,), ``delta`` and ``force`` (npts, H+1) complex.
+    Parameters
+    ----------
+    model : ShipModel
+    Omega : (npts,) array
+        Nondimensional encounter frequencies.
+    delta, force : (npts, H+1) complex arrays
+        Harmonics of Delta and of the isolator force f_c per point.
+
+    Returns
+    -------
+    dict of (npts,) arrays
+        ``amplitude``, ``E_k``, ``P_in``, ``P_a``, ``P_fluid``, ``balance`` as in
+        :func:`ship_power_flow` (powers in units of M a^2 Omega0^3).
     """
     W = np.asarray(Omega, dtype=float)
     delta = np.asarray(delta, dtype=complex)
@@ -167,7 +195,23 @@ def mdof_observables(residual, lams, X) -> dict:
             "balance": (P_in - P_a - P_lin) / scale}
 
 def mdof_power_flow(residual, x, Omega) -> dict:
-    """<P_in> = <f . y'>, absorbed by the nonlinear elements <P_a>, by C <P_fluid>, balance, at one point."""
+    """Power flow of an MDOF solution at one point.
+
+    Parameters
+    ----------
+    residual : MDOFHarmonicBalance
+    x : (m (2H+1),) array
+        The solution (the residual's unknowns).
+    Omega : float
+        Forcing frequency.
+
+    Returns
+    -------
+    dict of float
+        ``P_in = <f . y'>``, ``P_a`` (absorbed by the nonlinear elements),
+        ``P_fluid`` (by C) and ``balance = (P_in - P_a - P_fluid) / |P_in|``, in
+        the model's units.
+    """
     md = residual.model
     y = residual.linear_response(x, Omega)
     k = np.arange(y.shape[0])
