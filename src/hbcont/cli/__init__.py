@@ -20,6 +20,17 @@ COMMANDS = {"trace": cmd_trace, "compare": cmd_compare, "folds": cmd_folds, "tim
 
 
 def main(argv=None) -> int:
+    """Run the ``hbcont`` command with ``argv`` (default ``sys.argv[1:]``).
+
+    Parameters
+    ----------
+    argv : list of str, optional
+
+    Returns
+    -------
+    int
+        The exit status: 0 success, 2 bad input, 1 numerical failure, 130 interrupted.
+    """
     parser = build_parser()
     stop = StopFlag()
     try:

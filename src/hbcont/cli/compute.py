@@ -11,6 +11,7 @@ from .text import one_line, text_summary
 
 
 def cmd_trace(args, stop):
+    """``hbcont trace CONFIG -o OUT.h5`` (or ``--resume FILE``): the response curve by continuation."""
     if args.resume:
         from ..io.hdf5 import load
         ignored = [flag for flag, v in (("CONFIG", args.config), ("--harmonics", args.harmonics),
@@ -37,6 +38,7 @@ def cmd_trace(args, stop):
 
 
 def cmd_folds(args, stop):
+    """``hbcont folds CONFIG --param KEY --range A B -o OUT.h5``: fold curves and cusps."""
     from ..io.hdf5 import save
     check_output(args.output)
     cfg = api.load_config(args.config)
@@ -60,6 +62,7 @@ def cmd_folds(args, stop):
 
 
 def cmd_timesim(args, stop):
+    """``hbcont timesim CONFIG --omega W -o OUT.h5``: the time-domain steady state at one frequency."""
     check_output(args.output)
     b = run_branch(lambda st: api.timesim(args.config, args.omega, harmonics=args.harmonics,
                                            start="hb" if args.from_hb else "rest",
@@ -69,6 +72,7 @@ def cmd_timesim(args, stop):
 
 
 def cmd_ramp(args, stop):
+    """``hbcont ramp CONFIG --direction up|down -o OUT.h5``: a slow frequency ramp in the time domain."""
     check_output(args.output)
     b = run_branch(lambda st: api.ramp(args.config, args.direction, rate=args.rate, name=args.name,
                                         start="rest" if args.from_rest else "hb",
@@ -81,6 +85,7 @@ def cmd_ramp(args, stop):
 
 
 def cmd_compare(args, stop):
+    """``hbcont compare CONFIG -o OUT.h5``: continuation plus both naive sweeps, jumps matched to folds."""
     from ..io.hdf5 import save
     check_output(args.output)
     if args.figure:
@@ -111,6 +116,7 @@ def cmd_compare(args, stop):
 
 
 def cmd_sweep(args, stop):
+    """``hbcont sweep CONFIG --direction up|down -o OUT.h5``: the paper's naive sweep."""
     check_output(args.output)
     b = run_branch(lambda st: api.sweep(args.config, args.direction, args.step, name=args.name,
                                          harmonics=args.harmonics, omega_min=args.omega_min,
@@ -119,6 +125,7 @@ def cmd_sweep(args, stop):
 
 
 def cmd_run(args, stop):
+    """``hbcont run CONFIG``: trace end to end; HDF5 file, PNG overview and a summary in ``-o DIR``."""
     from ..plotting import plot_overview
     import matplotlib
     matplotlib.use("Agg")

@@ -11,6 +11,7 @@ from .text import text_summary
 
 
 def cmd_study(args, stop):
+    """``hbcont study STUDY.toml -o OUT.h5``: every case of a study, saved as cases finish."""
     from ..io.hdf5 import load_study, save_study
     from ..parametric import StudyResult, parse_study, study
     check_output(args.output)
@@ -46,6 +47,7 @@ def cmd_study(args, stop):
 
 
 def cmd_info(args, stop):
+    """``hbcont info FILE``: describe an hbcont HDF5 file (``--json`` for machine-readable output)."""
     from ..io.hdf5 import file_info, is_study_file, load_all, load_study
     info = file_info(args.file)
     branches = load_all(args.file)
@@ -70,6 +72,7 @@ def cmd_info(args, stop):
 
 
 def cmd_plot(args, stop):
+    """``hbcont plot FILE -o FIG``: plot the branches of a file (or of every case of a study file)."""
     from ..io.hdf5 import load_all
     from ..plotting import plot_branches
     import matplotlib
@@ -94,7 +97,18 @@ def cmd_plot(args, stop):
 
 
 def study_branches(path) -> dict:
-    """The branches of every case of a study file, labelled "<case> <branch>" (empty for other files)."""
+    """The branches of every case of a study file, labelled "<case> <branch>".
+
+    Parameters
+    ----------
+    path : str or Path
+        An hbcont HDF5 file.
+
+    Returns
+    -------
+    dict
+        Label -> Branch; empty for a file that is not a study file.
+    """
     import copy
 
     from ..io.hdf5 import is_study_file, load_study

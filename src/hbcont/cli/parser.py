@@ -134,7 +134,13 @@ def _file_commands(sub):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The ``hbcont`` parser with every subcommand (``hbcont --help``)."""
+    """The ``hbcont`` parser with every subcommand (``hbcont --help``).
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        Bad arguments raise :class:`~hbcont.cli.runtime.UsageError` (one line) instead of exiting.
+    """
     from .._version import __version__
 
     p = _Parser(prog="hbcont", description="Harmonic balance + continuation + stability + power flow.")

@@ -17,10 +17,12 @@ class UsageError(Exception):
 
 
 class Failure(Exception):
+    """A numerical failure of a command (exit 1); the message says what failed and what was saved."""
     pass
 
 
 class Interrupted(Exception):
+    """A command stopped by SIGINT/SIGTERM after saving its partial result (exit 130)."""
     pass
 
 
@@ -34,6 +36,13 @@ class StopFlag:
         return self.signal is not None
 
     def install(self):
+        """Install the handlers for SIGINT and SIGTERM: the first sets the flag, a second raises KeyboardInterrupt.
+
+        Returns
+        -------
+        StopFlag
+            ``self``.
+        """
         def handler(signum, frame):
             if self.signal is not None:  # second signal: give up at once
                 raise KeyboardInterrupt
@@ -44,7 +53,23 @@ class StopFlag:
 
 
 def check_output(path, suffixes=(".h5", ".hdf5")):
-    """Reject an unusable output path before any computation."""
+    """Reject an unusable output path before any computation.
+
+    Parameters
+    ----------
+    path : str or Path or None
+        The ``-o`` argument (None: nothing to check).
+    suffixes : tuple of str
+        Allowed suffixes (default HDF5: ``.h5``, ``.hdf5``); an existing ``.h5``
+        output must be an hbcont file, since results are appended to it.
+
+    Raises
+    ------
+    UsageError
+        A directory or a wrong suffix.
+    FileFormatError
+        An existing output file that is not an hbcont file.
+    """
     if path is None:
         return
     p = Path(path)
@@ -58,13 +83,48 @@ def check_output(path, suffixes=(".h5", ".hdf5")):
 
 
 def save_partial(branch, output, config_text=None):
+    """Append ``branch`` to the HDF5 file ``output``.
+
+    Parameters
+    ----------
+    branch : Branch
+    output : str or Path
+    config_text : str, optional
+        Root ``config`` attribute (default: the branch's).
+
+    Returns
+    -------
+    The ``output`` argument.
+    """
     from ..io.hdf5 import save
     save(branch, output, config_text=config_text, append=True)
     return output
 
 
 def run_branch(compute, output, stop: StopFlag, label: str):
-    """Run ``compute(should_stop)``; save the branch (also a partial one) to ``output``."""
+    """Run ``compute(should_stop)``; save the branch (also a partial one) to ``output``.
+
+    Parameters
+    ----------
+    compute : callable
+        ``compute(stop) -> Branch``.
+    output : str or Path
+        The HDF5 file the branch is appended to.
+    stop : StopFlag
+    label : str
+        The command's name, for messages.
+
+    Returns
+    -------
+    Branch
+
+    Raises
+    ------
+    Failure
+        On a :class:`~hbcont.errors.ConvergenceError` (its partial branch saved first, if any).
+    Interrupted
+        When the branch ends in ``user-stop`` (after saving it).
+    """
     try:
         branch = compute(stop)
     except ConvergenceError as exc:
@@ -80,6 +140,14 @@ def run_branch(compute, output, stop: StopFlag, label: str):
 
 
 def atomic_savefig(fig, path: Path):
+    """Save a figure to a temporary sibling and rename it over ``path`` (at :data:`FIGURE_DPI`).
+
+    Parameters
+    ----------
+    fig : matplotlib Figure
+    path : Path
+        Missing parent folders are created.
+    """
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}{path.suffix}")
     fig.savefig(tmp, dpi=FIGURE_DPI)

@@ -3,6 +3,18 @@ from __future__ import annotations
 
 
 def one_line(b, output):
+    """The one-line report printed after a run: kind, name, points, folds, jumps, termination, file.
+
+    Parameters
+    ----------
+    b : Branch
+    output : str or Path
+        Where it was saved.
+
+    Returns
+    -------
+    str
+    """
     extra = ""
     if len(b.folds):
         extra += f", {len(b.folds)} folds"
@@ -12,6 +24,19 @@ def one_line(b, output):
 
 
 def text_summary(s: dict, indent=""):
+    """Plain-text lines of a branch summary (:meth:`Branch.summary`) for ``hbcont info`` and ``hbcont run``.
+
+    Parameters
+    ----------
+    s : dict
+        The summary.
+    indent : str
+        Prefix of every line (default "").
+
+    Returns
+    -------
+    str
+    """
     law = f"p = {s['p']}, q = {s['q']}, " if s.get("p") is not None else ""
     lines = [f"{indent}branch '{s['name']}' ({s['kind']}): {s['points']} points, Omega "
              f"{s['omega_range'][0]:.4g}..{s['omega_range'][1]:.4g}, H = {s.get('harmonics')}, "

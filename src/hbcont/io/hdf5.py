@@ -46,13 +46,44 @@ def save(branches, path, *, config_text: str | None = None, append: bool = False
     Parameters
     ----------
     branches : Branch, list of Branch or dict name -> Branch
+        Each is stored under ``/branches/<name>`` (layout: ``docs/hdf5.md``).
     path : str or Path
+        The file; missing parent folders are created.
     config_text : str, optional
         TOML text stored as the root ``config`` attribute (default: the
         ``config`` attribute of the first branch, if any).
     append : bool
         Keep the branches already in ``path`` (a branch of the same name is
         replaced).  The old file is untouched until the new one is complete.
+
+    Returns
+    -------
+    Path
+        The path written.
+
+    Raises
+    ------
+    InputError
+        A branch name that is not a valid group name, an item that is not a
+        Branch, or ``path`` is a directory.
+    FileFormatError
+        ``append=True`` and ``path`` is not an hbcont file.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import hbcont
+    >>> from hbcont.io.hdf5 import file_info, load_all, save
+    >>> up = hbcont.sweep("studies/examples/duffing.toml", "up", 0.05, harmonics=1, stability=False)
+    >>> down = hbcont.sweep("studies/examples/duffing.toml", "down", 0.05, harmonics=1, stability=False)
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     path = save([up, down], os.path.join(d, "sweeps.h5"))
+    ...     back = load_all(path)
+    ...     info = file_info(path)
+    >>> list(back), info["schema_version"], bool((back["sweep-up"].omega == up.omega).all())
+    (['sweep-up', 'sweep-down'], 1, True)
+    >>> back["sweep-down"].jumps.cause.tolist()
+    ['newton-failure']
     """
     items = _as_dict(branches)
     for name in items:
@@ -121,7 +152,19 @@ def _attr_value(v):
 
 
 def write_branch(g: h5py.Group, b: Branch):
-    """Write one branch into an (empty) group."""
+    """Write one branch into an (empty) group.
+
+    Attributes that are plain scalars or strings become HDF5 attributes (the
+    TOML ``config`` as a string), everything else goes to the JSON attribute
+    ``json_attrs``; ``omega``, ``coefficients`` and the per-point arrays become
+    datasets, the special-point tables subgroups of column datasets.
+
+    Parameters
+    ----------
+    g : h5py.Group
+        The branch's group (``/branches/<name>``).
+    b : Branch
+    """
     g.attrs["name"] = b.name
     g.attrs["kind"] = b.kind
     if b.termination is not None:
@@ -187,7 +230,26 @@ def _check_file(path: Path) -> h5py.File:
 
 
 def read_branch(g: h5py.Group, where: str = "") -> Branch:
-    """Read one branch group, checking the datasets it must have."""
+    """Read one branch group, checking the datasets it must have.
+
+    Parameters
+    ----------
+    g : h5py.Group
+        A group written by :func:`write_branch`.
+    where : str
+        Its path in the file, for messages.
+
+    Returns
+    -------
+    Branch
+
+    Raises
+    ------
+    FileFormatError
+        A missing or non-numeric ``omega``/``coefficients`` dataset, arrays of
+        the wrong shape, an unknown termination, malformed ``json_attrs`` or
+        table columns of different lengths.
+    """
     for ds in ("omega", "coefficients"):
         if ds not in g:
             raise FileFormatError(f"{where}/{ds}", "missing", "every branch needs omega and coefficients datasets")
@@ -242,7 +304,24 @@ def read_branch(g: h5py.Group, where: str = "") -> Branch:
 
 
 def load_all(path) -> dict:
-    """Every branch in ``path`` as a dict name -> Branch (file order)."""
+    """Every branch in ``path``, in file order.
+
+    Parameters
+    ----------
+    path : str or Path
+        An hbcont HDF5 file.
+
+    Returns
+    -------
+    dict
+        Branch name -> Branch; a branch without its own ``config`` attribute gets
+        the file's root ``config``.
+
+    Raises
+    ------
+    FileFormatError
+        Not an hbcont file, an unsupported schema version, or a malformed branch.
+    """
     path = _check_file(path)
     with h5py.File(path, "r") as f:
         root_config = f.attrs.get("config", "")
@@ -255,7 +334,26 @@ def load_all(path) -> dict:
 
 
 def load(path, name: str | None = None) -> Branch:
-    """One branch from ``path``: the named one, the only one, or else the first continuation branch."""
+    """One branch from ``path``: the named one, else the first continuation branch, else the first branch.
+
+    Parameters
+    ----------
+    path : str or Path
+        An hbcont HDF5 file.
+    name : str, optional
+        The branch to read.
+
+    Returns
+    -------
+    Branch
+
+    Raises
+    ------
+    FileFormatError
+        Not an hbcont file, or a file without branches.
+    InputError
+        ``name`` is not a branch of the file.
+    """
     branches = load_all(path)
     if not branches:
         raise FileFormatError("file", str(path), "the file holds no branches")
@@ -270,7 +368,23 @@ def load(path, name: str | None = None) -> Branch:
 
 
 def file_info(path) -> dict:
-    """Root attributes of an hbcont file (for ``hbcont info``)."""
+    """Root attributes of an hbcont file (for ``hbcont info``).
+
+    Parameters
+    ----------
+    path : str or Path
+
+    Returns
+    -------
+    dict
+        ``hbcont_version``, ``schema_version``, ``created``, ``modified`` (and
+        ``kind`` for a study file); the root ``config`` is left out.
+
+    Raises
+    ------
+    FileFormatError
+        Not an hbcont file.
+    """
     path = _check_file(path)
     with h5py.File(path, "r") as f:
         return {k: (v.item() if hasattr(v, "item") else v) for k, v in f.attrs.items() if k != "config"}
@@ -286,7 +400,23 @@ def save_study(result, path) -> Path:
     Each case group has the attributes ``config`` (its TOML text), ``status`` ("done" or
     "failed"), ``error`` (the message), ``overrides`` (JSON: the study values of the case) and
     ``seconds``, and its branches under ``branches/`` in the usual layout.  The root has the
-    usual attributes (``config`` holds the study file's text) and an empty ``/branches`` group.
+    usual attributes (``config`` holds the study file's text, ``kind = "study"``) and an
+    empty ``/branches`` group.
+
+    Parameters
+    ----------
+    result : StudyResult
+    path : str or Path
+        The file (replaced if it exists).
+
+    Returns
+    -------
+    Path
+
+    Raises
+    ------
+    InputError
+        A case or branch name that is not a valid group name.
     """
     def fill(f):
         _root_attrs(f, result.text or "")
@@ -310,13 +440,44 @@ def save_study(result, path) -> Path:
 
 
 def is_study_file(path) -> bool:
+    """True when ``path`` is an hbcont file with a ``/cases`` group (written by :func:`save_study`).
+
+    Parameters
+    ----------
+    path : str or Path
+
+    Returns
+    -------
+    bool
+
+    Raises
+    ------
+    FileFormatError
+        Not an hbcont file.
+    """
     path = _check_file(path)
     with h5py.File(path, "r") as f:
         return "cases" in f
 
 
 def load_study(path):
-    """Read a study file back into a :class:`hbcont.parametric.result.StudyResult` (cases in file order)."""
+    """Read a study file back into a :class:`hbcont.parametric.result.StudyResult` (cases in file order).
+
+    Parameters
+    ----------
+    path : str or Path
+        A file written by :func:`save_study`.
+
+    Returns
+    -------
+    StudyResult
+
+    Raises
+    ------
+    FileFormatError
+        Not an hbcont file, not a study file, or a case with a bad status or
+        malformed attributes.
+    """
     path = _check_file(path)
     with h5py.File(path, "r") as f:
         if "cases" not in f or not isinstance(f["cases"], h5py.Group):

@@ -24,8 +24,28 @@ def run_case(name: str, config_text: str, task: str = "trace", stability: bool =
              overrides: dict | None = None, should_stop=None) -> CaseResult:
     """Run one case from its config text (a top-level function, so that process pools can pickle it).
 
-    Never raises for a numerical failure: the case comes back ``"failed"`` with the message and
-    the partial branch.  A ``should_stop`` that fires leaves a branch ending in ``user-stop``.
+    Never raises for a numerical failure or invalid input: the case comes back
+    ``"failed"`` with the message and the partial branch.  A ``should_stop`` that
+    fires leaves a branch ending in ``user-stop``.
+
+    Parameters
+    ----------
+    name : str
+        The case name.
+    config_text : str
+        Its TOML config.
+    task : str
+        ``"trace"`` (default), ``"sweep-up"`` or ``"sweep-down"``.
+    stability : bool
+        Compute stability along the branch (default True).
+    overrides : dict, optional
+        The case's study values (stored with the result).
+    should_stop : callable, optional
+        Polled by the trace or sweep.
+
+    Returns
+    -------
+    CaseResult
     """
     t0 = time.perf_counter()
     try:
@@ -51,13 +71,37 @@ def run_study(spec: StudySpec, *, executor: cf.Executor | None = None, workers: 
               should_stop=None, skip=(), on_case=None, poll: float = 0.2) -> StudyResult:
     """Run the cases of ``spec`` that are not in ``skip``.
 
-    ``executor``: any :class:`concurrent.futures.Executor` (used, not shut down); otherwise a
-    process pool of ``workers`` (default: the CPU count, at most the number of cases), or the
-    cases run one after the other in this process when ``workers == 1``.  ``on_case(result)``
-    is called as each case finishes (the CLI saves the file there).  When ``should_stop()``
-    becomes true, no new case starts; with a pool, running cases are abandoned (their
-    processes terminated when the pool is ours); the result lists the cases not finished
-    in ``missing`` and has ``interrupted = True``.
+    When ``should_stop()`` becomes true, no new case starts; with a pool,
+    running cases are abandoned (their processes terminated when the pool is
+    ours); the result lists the cases not finished in ``missing`` and has
+    ``interrupted = True``.
+
+    Parameters
+    ----------
+    spec : StudySpec
+    executor : concurrent.futures.Executor, optional
+        Runs the cases (used, not shut down).  Default: a process pool of ``workers``.
+    workers : int, optional
+        Pool size (default: the CPU count, at most the number of cases); with 1
+        and no executor the cases run one after the other in this process.
+    should_stop : callable, optional
+        ``should_stop() -> bool``.
+    skip : collection of str
+        Case names not to run.
+    on_case : callable, optional
+        ``on_case(case_result)``, called as each case finishes (the CLI saves the file there).
+    poll : float
+        Seconds between checks of ``should_stop`` while a pool runs (default 0.2).
+
+    Returns
+    -------
+    StudyResult
+        The finished cases in study order.
+
+    Raises
+    ------
+    InputError
+        For ``workers`` that is not an integer >= 1.
     """
     todo = [n for n in spec.cases if n not in set(skip)]
     results, interrupted = {}, False
@@ -115,9 +159,26 @@ def study(source, *, executor: cf.Executor | None = None, workers: int | None = 
           resume=None, on_case=None) -> StudyResult:
     """Parse and run a study (see the module docstring); the Python face of ``hbcont study``.
 
-    ``resume``: an earlier :class:`StudyResult` of the same study (:func:`hbcont.load_study`
-    reads one from its file): its ``"done"`` cases are kept and not run again; failed and
-    missing ones are run.
+    Parameters
+    ----------
+    source : path, dict or StudySpec
+        A study file, its parsed dict, or a parsed spec.
+    executor, workers, should_stop, on_case
+        As for :func:`run_study`.
+    resume : StudyResult, optional
+        An earlier result of the same study (:func:`hbcont.load_study` reads one
+        from its file): its ``"done"`` cases whose config is unchanged are kept
+        and not run again; failed and missing ones are run.
+
+    Returns
+    -------
+    StudyResult
+        Kept and new cases, in study order.
+
+    Raises
+    ------
+    InputError
+        An invalid study (:func:`parse_study`), or ``resume`` that is not a StudyResult.
     """
     spec = source if isinstance(source, StudySpec) else parse_study(source)
     kept = {}

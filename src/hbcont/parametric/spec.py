@@ -15,7 +15,23 @@ _STUDY_KEYS = ("base", "task", "stability", "grid", "cases")
 
 @dataclass
 class StudySpec:
-    """A validated study: the case configs (name -> Config, in run order) and what to run."""
+    """A validated study: the case configs and what to run.
+
+    Attributes
+    ----------
+    cases : dict
+        Case name -> :class:`~hbcont.config.Config`, in run order.
+    overrides : dict
+        Case name -> its study values (``"section.key" -> value``).
+    task : str
+        ``"trace"`` (default), ``"sweep-up"`` or ``"sweep-down"``.
+    stability : bool
+        Compute stability along each branch (default True).
+    text : str
+        The study file's text.
+    source : str
+        Where it came from (a path or ``"<dict>"``).
+    """
 
     cases: dict
     overrides: dict

@@ -7,11 +7,27 @@ from .frf import plot_branch, values
 
 
 def plot_comparison(branches: dict, quantity: str = "amplitude", *, db: bool = False, ax=None, title=None):
-    """Continuation branch (stable solid / unstable dashed, folds as triangles)
-    with the up and down sweeps as markers and arrows at their jumps.
+    """The continuation branch with the naive sweeps overlaid.
 
-    ``branches`` holds a ``"continuation"`` branch and any sweep branches.
-    Returns ``(fig, ax)``.
+    The continuation is drawn stable solid / unstable dashed with folds as
+    triangles; the up and down sweeps as markers, with arrows at their jumps.
+
+    Parameters
+    ----------
+    branches : dict
+        A ``"continuation"`` branch and any ``"sweep-..."`` branches (as :func:`hbcont.compare` returns).
+    quantity : str
+        ``"amplitude"``, ``"peak"``, ``"E_k"``, ``"P_in"`` or ``"P_a"`` (:data:`QUANTITIES`).
+    db : bool
+        Decibels: powers in dB re 1e-12 W (scaled by ``attrs["power_scale"]``),
+        amplitude and peak 20 log10, E_k 10 log10.
+    ax : matplotlib Axes, optional
+        Draw into it (default: a new figure).
+    title : str, optional
+
+    Returns
+    -------
+    (fig, ax)
     """
     import matplotlib.pyplot as plt
 

@@ -25,7 +25,27 @@ _MDOF_LABELS = {"amplitude": "first-harmonic amplitude of the element coordinate
 
 
 def values(branch, quantity: str, db: bool = False) -> tuple[np.ndarray, str]:
-    """The plotted values and axis label of ``quantity`` (dB re 1e-12 W for powers)."""
+    """The plotted values and axis label of ``quantity``.
+
+    Parameters
+    ----------
+    branch : Branch
+    quantity : str
+        ``"amplitude"``, ``"peak"``, ``"E_k"``, ``"P_in"`` or ``"P_a"`` (:data:`QUANTITIES`).
+    db : bool
+        Decibels: powers in dB re 1e-12 W (scaled by ``attrs["power_scale"]``),
+        amplitude and peak 20 log10, E_k 10 log10.
+
+    Returns
+    -------
+    (y, label)
+        The values (n,) and the axis label.
+
+    Raises
+    ------
+    ValueError
+        For an unknown quantity, or one the branch does not store.
+    """
     if quantity not in QUANTITIES:
         raise ValueError(f"quantity: {quantity!r} is not allowed; use one of {list(QUANTITIES)}")
     key, label = QUANTITIES[quantity]
@@ -49,6 +69,19 @@ def values(branch, quantity: str, db: bool = False) -> tuple[np.ndarray, str]:
 
 
 def values_at_folds(branch, quantity, db):
+    """The amplitudes of the located folds (20 log10 of them with ``db``).
+
+    Parameters
+    ----------
+    branch : Branch
+    quantity : str
+        Unused: the fold table stores amplitudes only.
+    db : bool
+
+    Returns
+    -------
+    array
+    """
     y = np.asarray(branch.folds.amplitude, dtype=float)
     return 20.0 * np.log10(y) if db else y
 
@@ -83,11 +116,40 @@ BIFURCATION_MARKERS = {"period-doubling": "s", "neimark-sacker": "D", "branch-po
 
 def plot_branch(branch, quantity: str = "amplitude", *, db: bool = False, ax=None, label=None, color=None,
                 log=None, mark_folds: bool = True, label_bifurcations: bool = True, **line_kw):
-    """Plot one branch against Omega; returns ``(fig, ax)``.
+    """Plot one branch against Omega.
 
-    ``linestyle`` styles the stable (or, without stability, alternate) segments
-    and ``unstable_linestyle`` (default dashed) the others; further keywords go
-    to ``Axes.plot``.
+    Stable segments (or, without stability, every other segment between folds)
+    are drawn with ``linestyle``, the others with ``unstable_linestyle``; folds
+    are open triangles, other bifurcations the markers of
+    :data:`BIFURCATION_MARKERS`, sweep jumps arrows.
+
+    Parameters
+    ----------
+    branch : Branch
+    quantity : str
+        ``"amplitude"``, ``"peak"``, ``"E_k"``, ``"P_in"`` or ``"P_a"`` (:data:`QUANTITIES`).
+    db : bool
+        Decibels: powers in dB re 1e-12 W (scaled by ``attrs["power_scale"]``),
+        amplitude and peak 20 log10, E_k 10 log10.
+    ax : matplotlib Axes, optional
+        Draw into it (default: a new figure).
+    label : str, optional
+        Legend label (default the branch name).
+    color : optional
+        Line colour (default the next colour of the axes).
+    log : bool, optional
+        Logarithmic y axis (default: for positive non-dB values).
+    mark_folds : bool
+        Draw the folds (default True).
+    label_bifurcations : bool
+        Put the bifurcation kinds in the legend (default True).
+    **line_kw
+        ``linestyle`` (default solid), ``unstable_linestyle`` (default dashed)
+        and further keywords of ``Axes.plot``.
+
+    Returns
+    -------
+    (fig, ax)
     """
     import matplotlib.pyplot as plt
 
@@ -129,7 +191,26 @@ def plot_branch(branch, quantity: str = "amplitude", *, db: bool = False, ax=Non
 
 
 def plot_branches(branches, quantity: str = "amplitude", *, db: bool = False, ax=None, title=None, **kw):
-    """Overlay several branches (a list or dict); returns ``(fig, ax)``."""
+    """Overlay several branches (a legend when there are two or more).
+
+    Parameters
+    ----------
+    branches : list or dict of Branch
+    quantity : str
+        ``"amplitude"``, ``"peak"``, ``"E_k"``, ``"P_in"`` or ``"P_a"`` (:data:`QUANTITIES`).
+    db : bool
+        Decibels: powers in dB re 1e-12 W (scaled by ``attrs["power_scale"]``),
+        amplitude and peak 20 log10, E_k 10 log10.
+    ax : matplotlib Axes, optional
+        Draw into it (default: a new figure).
+    title : str, optional
+    **kw
+        Keywords of :func:`plot_branch`.
+
+    Returns
+    -------
+    (fig, ax)
+    """
     items = list(branches.values()) if isinstance(branches, dict) else list(branches)
     fig = None
     for b in items:
@@ -142,7 +223,19 @@ def plot_branches(branches, quantity: str = "amplitude", *, db: bool = False, ax
 
 
 def plot_overview(branches, *, db: bool = True, title=None):
-    """2x2 panel: amplitude, E_k, <P_in>, <P_a>; returns ``(fig, axes)``."""
+    """2x2 panel of amplitude, E_k, <P_in> and <P_a> against Omega.
+
+    Parameters
+    ----------
+    branches : list or dict of Branch
+    db : bool
+        Powers in dB re 1e-12 W (default True).
+    title : str, optional
+
+    Returns
+    -------
+    (fig, axes)
+    """
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(2, 2, figsize=(11, 7.5), sharex=True)
