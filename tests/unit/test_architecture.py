@@ -6,7 +6,8 @@
   (it knows only the residual protocol);
 * the numerical core (everything below ``io``) imports neither matplotlib, h5py nor
   argparse, and never calls ``print``;
-* no module over 400 lines, no function over 60 lines of code (its docstring not counted);
+* no module over 400 lines and no function over 60 lines of code (docstrings not counted, so that
+  documenting a module never pushes it over the limit);
 * no tuning numbers in function bodies: numeric literals other than the structural
   ones below belong in an options class or a named constant.
 
@@ -172,21 +173,32 @@ def test_core_imports_no_presentation_and_never_prints():
     assert not bad, "\n".join(bad)
 
 
-def _function_lines(node) -> int:
-    n = node.end_lineno - node.lineno + 1
+def _docstring_lines(node) -> int:
+    """Lines of the docstring of a module, class or function node (0 without one)."""
     body = node.body
     if body and isinstance(body[0], ast.Expr) and isinstance(getattr(body[0], "value", None), ast.Constant) \
             and isinstance(body[0].value.value, str):
-        n -= body[0].end_lineno - body[0].lineno + 1
-    return n
+        return body[0].end_lineno - body[0].lineno + 1
+    return 0
+
+
+def _function_lines(node) -> int:
+    return node.end_lineno - node.lineno + 1 - _docstring_lines(node)
+
+
+def _module_lines(text: str) -> int:
+    """Lines of a module without its docstrings (module, classes, functions)."""
+    docs = sum(_docstring_lines(n) for n in ast.walk(ast.parse(text))
+               if isinstance(n, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)))
+    return text.count("\n") - docs
 
 
 def test_modules_and_functions_are_small():
     bad = []
     for m, path in modules():
         text = path.read_text()
-        if text.count("\n") > MAX_MODULE_LINES:
-            bad.append(f"{m}: {text.count(chr(10))} lines")
+        if _module_lines(text) > MAX_MODULE_LINES:
+            bad.append(f"{m}: {_module_lines(text)} lines of code")
         for node in ast.walk(ast.parse(text)):
             if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)) and _function_lines(node) > MAX_FUNCTION_LINES:
                 bad.append(f"{m}.{node.name}: {_function_lines(node)} lines of code")
