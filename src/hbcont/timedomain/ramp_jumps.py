@@ -54,6 +54,15 @@ def detect_jumps(omega, amplitude, *, slope: float = 20.0, contrast: float = 10.
     ``omega_before``, ``omega_after``, ``amplitude_before``,
     ``amplitude_after``, ``slope`` (steepest |d ln A / d Omega| of the jump)
     and ``index`` (the window after the steepest pair).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from hbcont.timedomain.ramp_jumps import detect_jumps
+    >>> omega = np.linspace(1.0, 2.0, 201)                 # an envelope that drops at Omega = 1.5
+    >>> jumps = detect_jumps(omega, np.where(omega < 1.5025, 1.0 + 0.2 * omega, 0.1))
+    >>> jumps.kind.tolist(), jumps.omega.round(6).tolist(), jumps.amplitude_after.tolist()
+    (['drop'], [1.5025], [0.1])
     """
     omega = np.asarray(omega, dtype=float)
     A = np.asarray(amplitude, dtype=float)
