@@ -179,7 +179,7 @@ def save_study(result, path):
     InputError
         A case or branch name that is not a valid group name.
     """
-    from .io.hdf5 import save_study as _save_study
+    from .io.study_file import save_study as _save_study
     return _save_study(result, path)
 
 
@@ -201,7 +201,7 @@ def load_study(path):
     FileFormatError
         Not an hbcont file, or not a study file (no ``/cases`` group).
     """
-    from .io.hdf5 import load_study as _load_study
+    from .io.study_file import load_study as _load_study
     return _load_study(path)
 
 

@@ -6,8 +6,7 @@
   (it knows only the residual protocol);
 * the numerical core (everything below ``io``) imports neither matplotlib, h5py nor
   argparse, and never calls ``print``;
-* no module over 400 lines and no function over 60 lines of code (docstrings not counted, so that
-  documenting a module never pushes it over the limit);
+* no module over 400 lines (all lines), no function over 60 lines of code (its docstring not counted);
 * no tuning numbers in function bodies: numeric literals other than the structural
   ones below belong in an options class or a named constant.
 
@@ -26,7 +25,7 @@ SRC = Path(__file__).resolve().parents[2] / "src" / "hbcont"
 
 #: bottom to top; "" is the package facade hbcont/__init__.py, which may import anything
 LAYERS = [
-    {"_version", "limits", "errors", "checks", "options", "_typing", "branch", "config"},
+    {"_version", "limits", "errors", "checks", "options", "_typing", "branch", "config", "config_keys"},
     {"solvers"},
     {"models"},
     {"hb"},
@@ -34,7 +33,7 @@ LAYERS = [
     {"continuation"},
     {"stability"},
     {"postprocess"},
-    {"problem"},
+    {"problem", "system"},
     {"analyses"},
     {"parametric"},
     {"io"},
@@ -186,19 +185,12 @@ def _function_lines(node) -> int:
     return node.end_lineno - node.lineno + 1 - _docstring_lines(node)
 
 
-def _module_lines(text: str) -> int:
-    """Lines of a module without its docstrings (module, classes, functions)."""
-    docs = sum(_docstring_lines(n) for n in ast.walk(ast.parse(text))
-               if isinstance(n, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)))
-    return text.count("\n") - docs
-
-
 def test_modules_and_functions_are_small():
     bad = []
     for m, path in modules():
         text = path.read_text()
-        if _module_lines(text) > MAX_MODULE_LINES:
-            bad.append(f"{m}: {_module_lines(text)} lines of code")
+        if text.count("\n") > MAX_MODULE_LINES:
+            bad.append(f"{m}: {text.count(chr(10))} lines")
         for node in ast.walk(ast.parse(text)):
             if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)) and _function_lines(node) > MAX_FUNCTION_LINES:
                 bad.append(f"{m}.{node.name}: {_function_lines(node)} lines of code")

@@ -12,7 +12,7 @@ from .text import text_summary
 
 def cmd_study(args, stop):
     """``hbcont study STUDY.toml -o OUT.h5``: every case of a study, saved as cases finish."""
-    from ..io.hdf5 import load_study, save_study
+    from ..io.study_file import load_study, save_study
     from ..parametric import StudyResult, parse_study, study
     check_output(args.output)
     spec = parse_study(args.study)
@@ -48,7 +48,8 @@ def cmd_study(args, stop):
 
 def cmd_info(args, stop):
     """``hbcont info FILE``: describe an hbcont HDF5 file (``--json`` for machine-readable output)."""
-    from ..io.hdf5 import file_info, is_study_file, load_all, load_study
+    from ..io.hdf5 import file_info, load_all
+    from ..io.study_file import is_study_file, load_study
     info = file_info(args.file)
     branches = load_all(args.file)
     data = {"file": args.file, **info, "branches": [b.summary() for b in branches.values()]}
@@ -111,7 +112,7 @@ def study_branches(path) -> dict:
     """
     import copy
 
-    from ..io.hdf5 import is_study_file, load_study
+    from ..io.study_file import is_study_file, load_study
     if not is_study_file(path):
         return {}
     out = {}

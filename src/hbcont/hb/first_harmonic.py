@@ -17,41 +17,11 @@ general harmonic-balance residual; its Newton matrix is eq. (33).
 from __future__ import annotations
 
 import numpy as np
-from scipy.special import gammaln
 
-from ..models.nonlinear import PowerLaw
+from ..models.nonlinear import power_law_lambda
 from ..models.ship import ShipModel
-from ..options import HBOptions
-from .aft import make_quadrature
-from .basis import HarmonicBasis
+from .first_harmonic_scan import I1, I2, all_solutions, consistency
 from .ship_variational import ShipVariational
-
-I1 = np.array([[-1.0, 0.0], [0.0, 1.0]])
-I2 = np.array([[0.0, 1.0], [1.0, 0.0]])
-
-
-def power_law_lambda(e: float) -> float:
-    """lambda_e of eq. (18): the first Fourier coefficient of ``c|c|^(e-1)``, c = cos.
-
-    ``(1/pi) int_0^{2pi} |cos t|^(e+1) dt = (2/sqrt(pi)) Gamma(e/2+1)/Gamma(e/2+3/2)``;
-    equals 1 at e = 1 and 3/4 at e = 3.
-
-    Parameters
-    ----------
-    e : float
-        The exponent (p or q), > 0.
-
-    Returns
-    -------
-    float
-
-    Examples
-    --------
-    >>> from hbcont.hb.first_harmonic import power_law_lambda
-    >>> round(power_law_lambda(1.0), 12), round(power_law_lambda(3.0), 12)
-    (1.0, 0.75)
-    """
-    return float(2.0 / np.sqrt(np.pi) * np.exp(gammaln(e / 2.0 + 1.0) - gammaln(e / 2.0 + 1.5)))
 
 
 class PaperFirstHarmonic:
@@ -191,10 +161,8 @@ class PaperFirstHarmonic:
     def initial_guess(self, Omega):
         """Start value: the response with the isolator linearised to unit stiffness.
 
-        The paper's eq. (40) starts from Delta1 = 0, where Delta1^(q-1) and
-        Delta1^(p-1) are infinite for q < 1 or p < 1 and the 1/Delta1 of eq. (33)
-        is undefined; the linear solution (p = q = 1 with the same eta) is a
-        start that is finite for every exponent.
+        The paper's eq. (40) starts from Delta1 = 0, where Delta1^(q-1), Delta1^(p-1) (q, p < 1) and
+        the 1/Delta1 of eq. (33) are undefined; the linear solution (p = q = 1, same eta) is finite.
 
         Parameters
         ----------
@@ -203,8 +171,7 @@ class PaperFirstHarmonic:
 
         Returns
         -------
-        (2,) array
-            X of the linear model.
+        (2,) array X of the linear model
         """
         m = self.model
         Ainv, _ = self._A_inv(Omega)
@@ -217,51 +184,28 @@ class PaperFirstHarmonic:
         return np.linalg.solve(f, F)
 
     def consistency(self, D, Omega):
-        """``g(D) = |f(D, Omega)^{-1} F(Omega)| - D`` for an array of amplitudes D.
-
-        For a trial amplitude D eq. (25) is linear in X; the solutions of the
-        first-harmonic problem are exactly the roots of g.  Vectorised over D.
+        """``g(D) = |f(D, Omega)^{-1} F(Omega)| - D`` and the X of each D (:func:`~hbcont.hb.first_harmonic_scan.consistency`).
 
         Parameters
         ----------
         D : (nd,) array_like
             Trial amplitudes Delta1 > 0.
         Omega : float
-            Nondimensional encounter frequency omega_e / Omega0.
+            Nondimensional encounter frequency.
 
         Returns
         -------
         (g, X)
-            g (nd,) and the solutions X (nd, 2) of the linear problem at each D.
         """
-        m, lq, lp = self.model, self.lam_q, self.lam_p
-        D = np.asarray(D, dtype=float)
-        Ainv, _ = self._A_inv(Omega)
-        Sa = np.einsum("n,nij->ij", m.Wc * self._gW * lq, Ainv)
-        Sb = np.einsum("n,nij->ij", m.Wc * self._gW * 2.0 * m.eta * Omega ** m.p * lp, Ainv)
-        Fn, _ = self._F_n(Omega)
-        F = np.einsum("n,nij,nj->i", m.Wc, Ainv, Fn)
-        kq = D ** (m.q - 1.0)
-        kp = D ** (m.p - 1.0)
-        cq = lq * kq * Omega ** -2
-        cp = 2 * m.eta * Omega ** (m.p - 2) * lp * kp
-        f = ((Sa @ I1)[None] * kq[:, None, None] + (Sb @ I2)[None] * kp[:, None, None]
-             + I1[None] - cq[:, None, None] * I1[None] - cp[:, None, None] * I2[None])
-        X = np.linalg.solve(f, np.broadcast_to(F, (D.size, 2))[..., None])[..., 0]
-        return np.hypot(X[:, 0], X[:, 1]) - D, X
+        return consistency(self, D, Omega)
 
     def all_solutions(self, Omega, d_min: float = 1e-10, d_max: float = 1e3, per_decade: int = 100):
-        """Every first-harmonic solution at ``Omega`` with d_min <= Delta1 <= d_max.
-
-        Roots of :meth:`consistency` bracketed on a log grid (with the pair
-        detection of :func:`hbcont.solvers.scan.scan_roots`) and refined by
-        Brent's method; an independent way to count solutions (and so to check
-        folds) at H = 1.
+        """Every first-harmonic solution at Omega (:func:`~hbcont.hb.first_harmonic_scan.all_solutions`).
 
         Parameters
         ----------
         Omega : float
-            Nondimensional encounter frequency omega_e / Omega0.
+            Nondimensional encounter frequency.
         d_min, d_max : float
             The amplitude window (defaults 1e-10 and 1e3, in units of a).
         per_decade : int
@@ -272,12 +216,7 @@ class PaperFirstHarmonic:
         list of (2,) arrays
             The solutions X, sorted by amplitude.
         """
-        from ..solvers.scan import scan_roots
-
-        grid = np.logspace(np.log10(d_min), np.log10(d_max), int(per_decade * np.log10(d_max / d_min)) + 1)
-        g, _ = self.consistency(grid, Omega)
-        roots = scan_roots(lambda d: self.consistency(np.array([d]), Omega)[0][0], grid, g)
-        return [self.consistency(np.array([D]), Omega)[1][0] for D in roots]
+        return all_solutions(self, Omega, d_min, d_max, per_decade)
 
     def candidate_starts(self, Omega):
         """Start values for a fresh solve: the linear response and every exact solution.
@@ -298,8 +237,7 @@ class PaperFirstHarmonic:
     def to_harmonics(self, X, Omega):
         """Complex first harmonics (Delta_1, F_1) of relative displacement and force.
 
-        ``Delta_1 = X1 + i X2``; ``F_1 = (lambda_q D^(q-1) + 2 i eta lambda_p Omega^p D^(p-1)) Delta_1``
-        (eqs. 16–18).
+        ``Delta_1 = X1 + i X2``, ``F_1 = (lambda_q D^(q-1) + 2 i eta lambda_p Omega^p D^(p-1)) Delta_1`` (eqs. 16–18).
 
         Parameters
         ----------
@@ -310,8 +248,7 @@ class PaperFirstHarmonic:
 
         Returns
         -------
-        (delta, force)
-            Two (2,) complex arrays over k = 0, 1 (the k = 0 entries are zero, eq. 18a).
+        (delta, force) : two (2,) complex arrays over k = 0, 1 (zero at k = 0, eq. 18a)
         """
         m = self.model
         D = float(np.hypot(X[0], X[1]))
@@ -325,7 +262,6 @@ class PaperFirstHarmonic:
         Parameters
         ----------
         c : (3,) array
-            ``[a0, a1, b1]`` of Delta.
 
         Returns
         -------
@@ -343,8 +279,7 @@ class PaperFirstHarmonic:
 
         Returns
         -------
-        (3,) array
-            ``[0, X1, -X2]``.
+        (3,) array ``[0, X1, -X2]``
         """
         return np.array([0.0, X[0], -X[1]])
 
@@ -390,11 +325,7 @@ class PaperFirstHarmonic:
 
     # ------------------------------------------------------------ stability
     def variational_system(self, X, Omega, m_max: int | None = None, mode_cutoff: float | None = None):
-        """The linearised equations of motion about the orbit X: those of the general residual at H = 1.
-
-        The closed form describes the same one-harmonic orbit as
-        :class:`~hbcont.hb.ship_residual.ShipHarmonicBalance` at H = 1, whose variational
-        system (and so Hill's method) applies unchanged.
+        """The variational system about the orbit X: that of the general residual at H = 1 (the same orbit).
 
         Parameters
         ----------
@@ -431,13 +362,9 @@ class PaperFirstHarmonic:
         return [self.variational_system(X, w, m_max, mode_cutoff) for X, w in zip(Xs, Omegas)]
 
     def _general(self) -> ShipVariational:
-        """The variational builder of the multi-harmonic residual at H = 1 (default discretisation)."""
+        """The variational builder of the multi-harmonic residual at H = 1 (built once)."""
         if self._hb is None:
-            opts = HBOptions()
-            basis = HarmonicBasis(1, opts.samples(1))
-            m = self.model
-            self._hb = ShipVariational(m, basis, make_quadrature(basis, PowerLaw(1.0, m.q), opts),
-                                       make_quadrature(basis, PowerLaw(2.0 * m.eta, m.p), opts))
+            self._hb = ShipVariational.at_first_harmonic(self.model)
         return self._hb
 
     def grazing(self, X, Omega) -> list:
@@ -450,8 +377,7 @@ class PaperFirstHarmonic:
 
         Returns
         -------
-        list
-            Always empty.
+        list (always empty)
         """
         return []
 

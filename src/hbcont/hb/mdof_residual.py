@@ -20,12 +20,12 @@ import numpy as np
 
 from ..models.mdof import MDOFModel
 from ..options import HBOptions
-from ..solvers.scan import scan_roots
 from .aft import make_quadrature
 from .basis import HarmonicBasis, check_period
 from .mdof_linear import CondensedReceptance, apply_harmonic
-from .signals import grazing_margin
-from .variational import PeriodicLinearSystem
+from .mdof_starts import amplitude_scan_starts
+from .grazing import grazing_notes
+from .mdof_variational import MDOFVariational
 
 
 class MDOFHarmonicBalance:
@@ -78,15 +78,15 @@ class MDOFHarmonicBalance:
         self.m = self.Cd.shape[0]
         self.nb = b.size
         self.n_unknowns = self.m * b.size
-        self._elements = [
+        self.elements = [
             ([make_quadrature(b, e.law, options) for e in g if e.on == "displacement"],
              [make_quadrature(b, e.law, options) for e in g if e.on == "velocity"])
             for g in groups]
-        self._single = self.m == 1 and sum(len(d) + len(v) for d, v in self._elements) == 1
-        self._has_velocity = any(len(v) for _, v in self._elements)
+        self._single = self.m == 1 and sum(len(d) + len(v) for d, v in self.elements) == 1
+        self._has_velocity = any(len(v) for _, v in self.elements)
         self._I = np.eye(self.n_unknowns)
         self.linear = CondensedReceptance(model, b, self.Cd, self.period)
-        self._var = self._variational_constants()
+        self._variational = MDOFVariational(self)
         self.nfev = 0
 
     def receptance(self, w):
@@ -102,12 +102,6 @@ class MDOFHarmonicBalance:
         (len, ndof, ndof) complex array
         """
         return self.linear.receptance(w)
-
-    def _linear(self, Omega):
-        return self.linear.at(Omega)
-
-    def _operator(self, Omega):
-        return self.linear.operator(Omega)
 
     def force(self, x, Omega, jacobian: bool = True):
         """Coefficients of the element forces F(u) and their derivatives.
@@ -133,7 +127,7 @@ class MDOFHarmonicBalance:
         wb = Omega / self.period                    # the velocity of x is (Omega / n) D x
         x = np.asarray(x, dtype=float)
         if self._single:
-            disp, vel = self._elements[0]
+            disp, vel = self.elements[0]
             if disp:
                 F, J = disp[0].evaluate(x, jacobian)
                 return F, J, (np.zeros(nb) if jacobian else None)
@@ -146,7 +140,7 @@ class MDOFHarmonicBalance:
         F = np.zeros((self.m, nb))
         J = np.zeros((self.n_unknowns, self.n_unknowns)) if jacobian else None
         dF = np.zeros((self.m, nb)) if jacobian else None
-        for j, (disp, vel) in enumerate(self._elements):
+        for j, (disp, vel) in enumerate(self.elements):
             xj = xs[j]
             Dx = b.D @ xj
             sl = slice(j * nb, (j + 1) * nb)
@@ -181,9 +175,9 @@ class MDOFHarmonicBalance:
         self.nfev += 1
         F, _, _ = self.force(x, Omega, jacobian=False)
         if self.m == 1:
-            Gm, _, e, _ = self._operator(Omega)
+            Gm, _, e, _ = self.linear.operator(Omega)
             return np.asarray(x, dtype=float) - e + Gm @ F
-        G, _, e, _, _ = self._linear(Omega)
+        G, _, e, _, _ = self.linear.at(Omega)
         return np.asarray(x, dtype=float) - e + apply_harmonic(G, F, self.m, self.nb)
 
     def linearize(self, x, Omega, need_lambda: bool = True):
@@ -211,7 +205,7 @@ class MDOFHarmonicBalance:
         F, JF, dF = self.force(x, Omega)
         m, nb = self.m, self.nb
         if m == 1:  # the cheap path: two small real matrices per Omega
-            Gm, dGm, e, de = self._operator(Omega)
+            Gm, dGm, e, de = self.linear.operator(Omega)
             r = x - e + Gm @ F
             J = Gm @ JF
             J += self._I
@@ -221,7 +215,7 @@ class MDOFHarmonicBalance:
             if self._has_velocity:
                 dr += Gm @ dF
             return r, J, dr
-        G, dG, e, de, _ = self._linear(Omega)
+        G, dG, e, de, _ = self.linear.at(Omega)
         r = x - e + apply_harmonic(G, F, m, nb)
         J = apply_harmonic(G, JF, m, nb)
         J += self._I
@@ -241,7 +235,7 @@ class MDOFHarmonicBalance:
         (m (2H+1),) array
             ``Cd H_1 f`` in the first harmonic of each coordinate, zero elsewhere.
         """
-        return self._linear(Omega)[2].copy()
+        return self.linear.at(Omega)[2].copy()
 
     def candidate_starts(self, Omega):
         """Start values: the linear response, then (one element coordinate only) every
@@ -266,147 +260,44 @@ class MDOFHarmonicBalance:
         (m (2H+1),) array
         """
         yield self.initial_guess(Omega)
-        if self.m != 1 or self.harmonics < 1:
-            return
-        G, _, e, _, _ = self._linear(Omega)
-        n = self.period
-        uf = complex(e[2 * n - 1], -e[2 * n])
-        if uf == 0:
-            return
-        per_decade, decades = self.options.scan_per_decade, self.options.scan_decades
-        amps = abs(uf) * np.logspace(-decades / 3, 2 * decades / 3, int(per_decade * decades) + 1)
-        g1 = G[n, 0, 0]
-        b = self.basis
-
-        def responses(A):
-            """U(A) for an array of amplitudes: the force of x = A cos(theta), all at once where possible."""
-            A = np.atleast_1d(np.asarray(A, dtype=float))
-            X = np.zeros((self.nb, A.size))
-            X[2 * n - 1] = A
-            F = np.zeros((self.nb, A.size))
-            disp, vel = self._elements[0]
-            for q in disp:
-                F += q.evaluate_columns(X)
-            for q in vel:
-                F += q.evaluate_columns(Omega / n * (b.D @ X))
-            with np.errstate(divide="ignore", invalid="ignore"):
-                N = (F[2 * n - 1] - 1j * F[2 * n]) / A
-                return uf / (1.0 + g1 * N)
-
-        values = np.abs(responses(amps)) - amps
-        for A in scan_roots(lambda A: float(abs(responses(A)[0]) - A), amps, values):
-            U = responses(A)[0]
-            x = np.zeros(self.n_unknowns)
-            x[2 * n - 1], x[2 * n] = U.real, -U.imag
-            yield x
-
-    # ------------------------------------------------------------ stability
-    def _variational_constants(self):
-        md = self.model
-        n = md.ndof
-        Minv = np.linalg.inv(md.M)
-        A0 = np.zeros((2 * n, 2 * n))
-        A0[:n, n:] = np.eye(n)
-        A0[n:, :n] = -Minv @ md.K
-        A0[n:, n:] = -Minv @ md.C
-        Bs, Rs, which = [], [], []
-        for j, (disp, vel) in enumerate(self._elements):
-            Bcol = np.concatenate([np.zeros(n), -Minv @ self.Cd[j]])
-            for i in range(len(disp)):
-                Bs.append(Bcol)
-                Rs.append(np.concatenate([self.Cd[j], np.zeros(n)]))
-                which.append((j, "d", i))
-            for i in range(len(vel)):
-                Bs.append(Bcol)
-                Rs.append(np.concatenate([np.zeros(n), self.Cd[j]]))
-                which.append((j, "v", i))
-        return A0, np.array(Bs).reshape(-1, 2 * n), np.array(Rs).reshape(-1, 2 * n), which
+        yield from amplitude_scan_starts(self, Omega)
 
     def variational_system(self, x, Omega, m_max: int | None = None, mode_cutoff: float | None = None):
-        """The linearised equations of motion about the orbit x (for Hill's method and the monodromy).
+        """Linearised equations of motion about the orbit x; state ``[y, y']`` (:mod:`hbcont.hb.mdof_variational`).
 
         Parameters
         ----------
         x : (m (2H+1),) array
-            Real coefficients ``[a0, a1, b1, ..., aH, bH]`` of each element coordinate, coordinate after coordinate.
+            The orbit's coefficients.
         Omega : float
-            Forcing frequency Omega [rad per unit of the model's time].
+            Forcing frequency.
         m_max : int, optional
-            Highest Fourier coefficient of the periodic coefficients kept (default 2H).
+            Highest harmonic of the periodic coefficients (default 2H).
         mode_cutoff : float, optional
-            Accepted for the common protocol and ignored: every DOF of the model is a
-            state (reduce the model first to shrink the stability problem).
+            Accepted for the common protocol and ignored (every DOF is a state).
 
         Returns
         -------
         PeriodicLinearSystem
-            ``s' = A(t) s`` with state ``[y, y']`` (every DOF of the model); period 2 pi / Omega.
         """
-        b = self.basis
-        wb = Omega / self.period
-        m_max = 2 * self.harmonics if m_max is None else m_max
-        A0, B, R, which = self._var
-        xs = np.asarray(x, dtype=float).reshape(self.m, self.nb)
-        hs = []
-        for j, kind, i in which:
-            disp, vel = self._elements[j]
-            if kind == "d":
-                hs.append(disp[i].derivative_harmonics(xs[j], m_max))
-            else:
-                hs.append(vel[i].derivative_harmonics(wb * (b.D @ xs[j]), m_max))
-        return PeriodicLinearSystem(A0, B, R, np.array(hs).reshape(-1, m_max + 1), float(wb),
-                                    self._exact_coefficients(xs, wb))
-
-    def _exact_coefficients(self, xs, Omega):
-        """theta -> f'(u_j(theta)) per variational term along the orbit (None if a slope is unbounded);
-        ``Omega`` is the base frequency of the coefficients."""
-        _, _, _, which = self._var
-        quads = [self._elements[j][0 if kind == "d" else 1][i] for j, kind, i in which]
-        if not all(q.finite_slope for q in quads):
-            return None
-        b = self.basis
-        signals = [xs[j] if kind == "d" else Omega * (b.D @ xs[j]) for j, kind, _ in which]
-        X = np.array(signals).T if signals else np.zeros((self.nb, 0))
-
-        def exact(theta):
-            U = b.synthesis(theta) @ X                                    # theta.shape + (terms,)
-            return np.stack([q.pointwise_derivative(U[..., k]) for k, q in enumerate(quads)], axis=-1)
-        return exact
+        return self._variational.system(x, Omega, m_max)
 
     def variational_systems(self, xs, Omegas, m_max: int | None = None, mode_cutoff: float | None = None) -> list:
         """:meth:`variational_system` of many orbits, the derivative harmonics computed for all at once.
 
         Parameters
         ----------
-        xs : sequence of (m (2H+1),) array
+        xs : sequence of (m (2H+1),) arrays
         Omegas : sequence of float
-            Forcing frequency Omega [rad per unit of the model's time].
         m_max : int, optional
-            Highest Fourier coefficient kept (default 2H).
         mode_cutoff : float, optional
-            As for :meth:`variational_system`.
+            Ignored.
 
         Returns
         -------
         list of PeriodicLinearSystem
-            One per orbit, in order.
         """
-        b = self.basis
-        m_max = 2 * self.harmonics if m_max is None else m_max
-        A0, B, R, which = self._var
-        Om = np.asarray(Omegas, dtype=float) / self.period            # base frequencies
-        X = np.asarray(xs, dtype=float).reshape(len(Om), self.m, self.nb)
-        hs = []
-        for j, kind, i in which:
-            disp, vel = self._elements[j]
-            Xj = X[:, j, :].T                                                   # (nb, P)
-            if kind == "d":
-                hs.append(disp[i].derivative_harmonics_many(Xj, m_max))
-            else:
-                hs.append(vel[i].derivative_harmonics_many((b.D @ Xj) * Om, m_max))
-        h = np.stack(hs, axis=1) if hs else np.zeros((len(Om), 0, m_max + 1), dtype=complex)
-        return [PeriodicLinearSystem(A0, B, R, h[p], float(Om[p]), self._exact_coefficients(X[p], float(Om[p])))
-                for p in range(len(Om))]
+        return self._variational.systems(xs, Omegas, m_max)
 
     def grazing(self, x, Omega) -> list:
         """Descriptions of the elements with an unbounded slope (exponent < 1) whose signal grazes zero at x.
@@ -425,21 +316,14 @@ class MDOFHarmonicBalance:
         list of str
             One sentence fragment per grazing element; empty when none grazes.
         """
-        b = self.basis
-        threshold = self.options.grazing_threshold
         xs = np.asarray(x, dtype=float).reshape(self.m, self.nb)
-        out = []
-        for j, (disp, vel) in enumerate(self._elements):
-            velocity = Omega / self.period * (b.D @ xs[j])
+        laws = []
+        for j, (disp, vel) in enumerate(self.elements):
+            velocity = Omega / self.period * (self.basis.D @ xs[j])
             for kind, quads, signal in (("displacement", disp, xs[j]), ("velocity", vel, velocity)):
-                for q in quads:
-                    if not q.finite_slope:
-                        e = q.law.exponent
-                        m = grazing_margin(b, signal, self.options.grazing_samples)
-                        if m < threshold:
-                            out.append(f"the power law (exponent {e:g}) on element coordinate {j} ({kind}) grazes "
-                                       f"zero (an extremum at {m:.1e} of its maximum)")
-        return out
+                laws += [(f"the power law (exponent {q.law.exponent:g}) on element coordinate {j} ({kind})",
+                          q.finite_slope, signal) for q in quads]
+        return grazing_notes(self.basis, self.options, laws)
 
     # ------------------------------------------------------------ results
     def to_harmonics(self, x, Omega):
@@ -477,7 +361,7 @@ class MDOFHarmonicBalance:
         -------
         (H+1, ndof) complex array
         """
-        _, _, _, _, Hk = self._linear(Omega)
+        _, _, _, _, Hk = self.linear.at(Omega)
         _, Fc = self.to_harmonics(x, Omega)
         load = -(self.Cd.T @ Fc).T                                   # (H+1, n)
         if self.harmonics >= self.period:
@@ -490,7 +374,7 @@ class MDOFHarmonicBalance:
         Parameters
         ----------
         x : (m (2H+1),) array
-            Real coefficients ``[a0, a1, b1, ..., aH, bH]`` of each element coordinate, coordinate after coordinate.
+            The unknowns (real coefficients ``[a0, a1, b1, ..., aH, bH]`` per coordinate).
 
         Returns
         -------
@@ -504,7 +388,6 @@ class MDOFHarmonicBalance:
         Parameters
         ----------
         c : (m (2H+1),) array
-            Stored coefficients.
 
         Returns
         -------

@@ -26,7 +26,7 @@ from ..models.ship import ShipModel
 from ..options import HBOptions
 from .aft import make_quadrature
 from .basis import HarmonicBasis
-from .signals import grazing_margin
+from .grazing import grazing_notes
 from .basis import check_period
 from .first_harmonic import PaperFirstHarmonic
 from .ship_variational import ShipVariational
@@ -329,17 +329,10 @@ class ShipHarmonicBalance:
         list of str
             One sentence fragment per law (spring on Delta, damper on Delta'); empty when none grazes.
         """
-        out = []
-        threshold = self.options.grazing_threshold
-        for name, e, signal in (("spring (q = %g)", self.model.q, x), ("damper (p = %g)", self.model.p,
-                                                                        Omega / self.period * (self.basis.D @ x))):
-            if e < 1.0:
-                m = grazing_margin(self.basis, signal, self.options.grazing_samples)
-                if m < threshold:
-                    what = "relative displacement" if "spring" in name else "relative velocity"
-                    out.append(f"the isolator {name % e}: its {what} grazes zero (an extremum at "
-                               f"{m:.1e} of its maximum)")
-        return out
+        m, v = self.model, Omega / self.period * (self.basis.D @ x)
+        return grazing_notes(self.basis, self.options, (
+            (f"the isolator spring (q = {m.q:g}): its relative displacement", m.q >= 1.0, x),
+            (f"the isolator damper (p = {m.p:g}): its relative velocity", m.p >= 1.0, v)))
 
     # ------------------------------------------------------------ results
     def to_harmonics(self, x, Omega):
@@ -379,12 +372,12 @@ class ShipHarmonicBalance:
         return self.model.modal_response(Omega, force, self.period)
 
     def coefficients(self, x):
-        """The stored coefficients of a solution: x itself (the coefficients of Delta).
+        """The stored coefficients of a solution: x itself.
 
         Parameters
         ----------
         x : (2H+1,) array
-            Real coefficients ``[a0, a1, b1, ..., aH, bH]`` of the relative displacement Delta / a.
+            The unknowns (real coefficients ``[a0, a1, b1, ..., aH, bH]`` per coordinate).
 
         Returns
         -------
@@ -398,7 +391,6 @@ class ShipHarmonicBalance:
         Parameters
         ----------
         c : (2H+1,) array
-            Stored coefficients of Delta.
 
         Returns
         -------

@@ -18,6 +18,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..models.nonlinear import PowerLaw
+from ..options import HBOptions
+from .aft import make_quadrature
+from .basis import HarmonicBasis
 from .variational import PeriodicLinearSystem
 
 
@@ -40,6 +44,23 @@ class ShipVariational:
         self.model, self.basis, self.spring, self.damper = model, basis, spring, damper
         self.harmonics = basis.H
         self.period = period
+
+    @classmethod
+    def at_first_harmonic(cls, model) -> "ShipVariational":
+        """The builder for one-harmonic orbits with the default discretisation (the paper's closed form's).
+
+        Parameters
+        ----------
+        model : ShipModel
+
+        Returns
+        -------
+        ShipVariational
+        """
+        opts = HBOptions()
+        basis = HarmonicBasis(1, opts.samples(1))
+        return cls(model, basis, make_quadrature(basis, PowerLaw(1.0, model.q), opts),
+                   make_quadrature(basis, PowerLaw(2.0 * model.eta, model.p), opts))
 
     def system(self, x, Omega, m_max: int | None = None, mode_cutoff: float | None = None) -> PeriodicLinearSystem:
         """The variational system about the orbit with coefficients x of Delta at Omega.

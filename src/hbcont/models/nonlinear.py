@@ -17,6 +17,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.special import gammaln
 
 from ..errors import InputError
 from ..limits import MAX_EXPONENT
@@ -151,3 +152,27 @@ class Cubic:
             ``3 c u^2``.
         """
         return 3.0 * self.coefficient * u * u
+
+
+def power_law_lambda(e: float) -> float:
+    """lambda_e of eq. (18): the first Fourier coefficient of ``c|c|^(e-1)``, c = cos.
+
+    ``(1/pi) int_0^{2pi} |cos t|^(e+1) dt = (2/sqrt(pi)) Gamma(e/2+1)/Gamma(e/2+3/2)``;
+    equals 1 at e = 1 and 3/4 at e = 3.
+
+    Parameters
+    ----------
+    e : float
+        The exponent (p or q), > 0.
+
+    Returns
+    -------
+    float
+
+    Examples
+    --------
+    >>> from hbcont.hb.first_harmonic import power_law_lambda
+    >>> round(power_law_lambda(1.0), 12), round(power_law_lambda(3.0), 12)
+    (1.0, 0.75)
+    """
+    return float(2.0 / np.sqrt(np.pi) * np.exp(gammaln(e / 2.0 + 1.0) - gammaln(e / 2.0 + 1.5)))

@@ -32,14 +32,11 @@ from functools import lru_cache
 import numpy as np
 
 from ..hb.variational import PeriodicLinearSystem
+from .hill_sorting import _centring, _has_shifted_pair, _pick_distinct, _shifted_pairs
 
-SAME_TOL = 1e-3      # relative tolerance for "exponents differ by i k Omega"
-#: weight of the spread that breaks ties between equally centred eigenvectors (sorting="symmetry")
-SPREAD_WEIGHT = 1e-3
 #: odd harmonics below this fraction of the largest coefficient count as zero (half-wave symmetry)
 SYMMETRY_TOL = 1e-12
 TINY = np.finfo(float).tiny
-OVERLAP_MIN = 0.9    # eigenvector overlap above which a shifted pair is a copy
 
 
 @lru_cache(maxsize=64)
@@ -205,74 +202,6 @@ def hill_matrices_real(A0, B, R, h, Omega, H: int) -> np.ndarray:
     return M.reshape(P, nb * n, nb * n)
 
 
-def _to_complex_vectors(V, n, H):
-    """Eigenvectors of the real Hill matrix expressed in the complex (j = -H..H) blocks."""
-    Q, _, _ = _real_basis(H)
-    return np.einsum("jc,cin->jin", Q, V.reshape(2 * H + 1, n, -1)).reshape(V.shape)
-
-
-def _centring(V, n, H):
-    """|harmonic centroid| of each eigenvector's energy, ties broken by its spread."""
-    energy = np.sum(np.abs(V.reshape(2 * H + 1, n, -1)) ** 2, axis=1)
-    total = np.sum(energy, axis=0)
-    j = np.arange(-H, H + 1)
-    return np.abs(j @ energy) / total + SPREAD_WEIGHT * (np.abs(j) @ energy) / total
-
-
-def _has_shifted_pair(lam, Omega, tol=SAME_TOL):
-    """True when two picked exponents differ by a multiple of i Omega (possible copies).
-
-    Truncated copies differ by the truncation error, so the tolerance is loose
-    (``SAME_TOL``); a hit triggers the eigenvector test of :func:`_is_copy`.
-    """
-    k = np.rint(lam.imag / Omega)
-    r = lam - 1j * Omega * k
-    d = np.abs(r[:, None] - r[None, :])
-    d[k[:, None] == k[None, :]] = np.inf  # equal shifts: repeated exponents (e.g. heave and pitch), not copies
-    return bool(np.any(d <= tol * (np.abs(r)[:, None] + Omega)))
-
-
-def _is_copy(lam, Vb, i, p, Omega):
-    """Is eigenpair i the eigenpair p shifted by k harmonics, (lam_p - i k Omega, S_{j-k})?"""
-    k = int(np.rint((lam[p].imag - lam[i].imag) / Omega))
-    if abs(lam[i] + 1j * k * Omega - lam[p]) > SAME_TOL * (abs(lam[p]) + Omega):
-        return False
-    nb = Vb.shape[0]
-    if abs(k) >= nb:
-        return False
-    a = Vb[max(0, -k):nb - max(0, k), :, p]       # blocks j - k of the picked vector ...
-    b = Vb[max(0, k):nb - max(0, -k), :, i]       # ... against blocks j of the candidate
-    na, nbn = np.linalg.norm(a), np.linalg.norm(b)
-    if na == 0 or nbn == 0:
-        return False
-    return abs(np.vdot(a.ravel(), b.ravel())) / (na * nbn) > OVERLAP_MIN
-
-
-def _pick_distinct(lam, V, n, H, Omega, score):
-    """n eigenvalues in order of ``score``, skipping shifted copies of those picked.
-
-    Genuinely repeated exponents (such as the hull's equal heave and pitch
-    frequencies) have different eigenvectors and are kept.  The eigenvalue
-    half of the copy test (:func:`_is_copy`) is evaluated for all pairs at
-    once; the eigenvector overlap only for the pairs that pass it.
-    """
-    Vb = V.reshape(2 * H + 1, n, -1)
-    k = np.rint((lam.imag[None, :] - lam.imag[:, None]) / Omega)          # [i, p]
-    close = np.abs(lam[:, None] + 1j * k * Omega - lam[None, :]) <= SAME_TOL * (np.abs(lam)[None, :] + Omega)
-    order = np.argsort(score, kind="stable")
-    picked = []
-    for i in order:
-        if len(picked) == n:
-            break
-        hits = [p for p in picked if close[i, p]]
-        if not any(_is_copy(lam, Vb, i, p, Omega) for p in hits):
-            picked.append(i)
-    if len(picked) < n:  # (nearly) defective spectra: fill up in score order
-        rest = [i for i in order if i not in picked]
-        picked.extend(rest[:n - len(picked)])
-    return np.array(picked, dtype=int)
-
-
 def is_half_wave_symmetric(psys: PeriodicLinearSystem, tol: float = SYMMETRY_TOL) -> bool:
     """True when every periodic coefficient has even harmonics only (h_m = 0 for odd m).
 
@@ -366,16 +295,6 @@ def _exponents_by_eigenvectors(Ms, n, H, Omega, rows=None, sorting="imaginary"):
     score = np.abs(lam.imag) if sorting == "imaginary" else _centring(Vc, n, H)
     ex = lam[_pick_distinct(lam, Vc, n, H, Omega, score)]
     return ex[np.argsort(-ex.real, kind="stable")]
-
-
-def _shifted_pairs(lam, Omega, tol=SAME_TOL):
-    """:func:`_has_shifted_pair` for each row of a (P, n) stack of picked exponents."""
-    Om = Omega[:, None]
-    k = np.rint(lam.imag / Om)
-    r = lam - 1j * Om * k
-    d = np.abs(r[:, :, None] - r[:, None, :])
-    d[k[:, :, None] == k[:, None, :]] = np.inf
-    return np.any(d <= tol * (np.abs(r)[:, :, None] + Om[:, :, None]), axis=(1, 2))
 
 
 def floquet_exponents_batch(systems, H: int, sorting: str = "imaginary") -> list:
@@ -472,3 +391,9 @@ def floquet_multipliers(psys: PeriodicLinearSystem, H: int, sorting: str = "imag
     True
     """
     return np.exp(floquet_exponents(psys, H, sorting) * psys.period)
+
+
+def _to_complex_vectors(V, n, H):
+    """Eigenvectors of the real Hill matrix expressed in the complex (j = -H..H) blocks."""
+    Q, _, _ = _real_basis(H)
+    return np.einsum("jc,cin->jin", Q, V.reshape(2 * H + 1, n, -1)).reshape(V.shape)

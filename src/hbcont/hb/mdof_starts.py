@@ -1,0 +1,64 @@
+"""The fresh starts of a one-coordinate MDOF residual beyond the linear response: an amplitude scan.
+
+For a trial amplitude A of ``x = A cos(theta)`` at the forcing harmonic the first harmonic of the
+element force is N(A) A (a describing function, computed by the residual's quadratures), so the
+condensed first-harmonic equation is linear in U: ``U = u_f / (1 + G_n N(A))``; the solutions are
+the roots of ``|U(A)| - A`` on a log grid of A (:func:`hbcont.solvers.scan.scan_roots`).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..solvers.scan import scan_roots
+
+
+def amplitude_scan_starts(residual, Omega):
+    """Every first-harmonic solution of a one-coordinate residual at Omega (a generator).
+
+    Parameters
+    ----------
+    residual : MDOFHarmonicBalance
+        Its grid is ``options.scan_per_decade`` points per decade over ``options.scan_decades``
+        decades, a third of them below the linear response.
+    Omega : float
+        Forcing frequency.
+
+    Yields
+    ------
+    (2H+1,) array
+        Each solution lifted to the residual's unknowns (the forcing harmonic only).
+    """
+
+    if residual.m != 1 or residual.harmonics < 1:
+        return
+    G, _, e, _, _ = residual.linear.at(Omega)
+    n = residual.period
+    uf = complex(e[2 * n - 1], -e[2 * n])
+    if uf == 0:
+        return
+    per_decade, decades = residual.options.scan_per_decade, residual.options.scan_decades
+    amps = abs(uf) * np.logspace(-decades / 3, 2 * decades / 3, int(per_decade * decades) + 1)
+    g1 = G[n, 0, 0]
+    b = residual.basis
+
+    def responses(A):
+        """U(A) for an array of amplitudes: the force of x = A cos(theta), all at once where possible."""
+        A = np.atleast_1d(np.asarray(A, dtype=float))
+        X = np.zeros((residual.nb, A.size))
+        X[2 * n - 1] = A
+        F = np.zeros((residual.nb, A.size))
+        disp, vel = residual.elements[0]
+        for q in disp:
+            F += q.evaluate_columns(X)
+        for q in vel:
+            F += q.evaluate_columns(Omega / n * (b.D @ X))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            N = (F[2 * n - 1] - 1j * F[2 * n]) / A
+            return uf / (1.0 + g1 * N)
+
+    values = np.abs(responses(amps)) - amps
+    for A in scan_roots(lambda A: float(abs(responses(A)[0]) - A), amps, values):
+        U = responses(A)[0]
+        x = np.zeros(residual.n_unknowns)
+        x[2 * n - 1], x[2 * n] = U.real, -U.imag
+        yield x
