@@ -21,7 +21,7 @@ Per point:
 
 * HB, H = 1..9: ``hbcont.solve(cfg, Omega, harmonics=H, stability=False)`` (all solutions from the
   standard starts; the point is used only if there is exactly one), default quadrature.
-  H = 11..31 and the reference start H = 41: ``ShipHarmonicBalance(model, H, nodes=128)`` and
+  H = 11..31 and the reference start H = 41: ``ShipHarmonicBalance(model, H, options=HBOptions(nodes=128))`` and
   ``hbcont.solvers.newton.newton`` started from the solution at the previous H (128 Gauss-Jacobi
   nodes per interval: the default 32 are not enough beyond H ~ 15, see docs/accuracy.md).
 * Reference, run 1: ``steady_state`` from ``state_from_hb`` of the H = 41 solution, DOP853,
@@ -64,7 +64,8 @@ import numpy as np  # noqa: E402
 
 import hbcont  # noqa: E402
 from hbcont.hb.ship_residual import ShipHarmonicBalance  # noqa: E402
-from hbcont.options import NewtonOptions  # noqa: E402
+from hbcont.options import HBOptions, NewtonOptions  # noqa: E402
+from hbcont.postprocess.power import ship_observables  # noqa: E402
 from hbcont.solvers.newton import newton  # noqa: E402
 from hbcont.timedomain import (ShipODE, SteadyStateOptions, fourier_coefficients, state_from_hb,  # noqa: E402
                                steady_state)
@@ -121,12 +122,12 @@ def config(p, q):
 
 # ------------------------------------------------------------------ harmonic balance
 def hb_observables(hb, x, Omega) -> dict:
-    return {k: float(v[0]) for k, v in hb.observables_batch([Omega], np.asarray(x)[None]).items()}
+    return {k: float(v[0]) for k, v in ship_observables(hb, [Omega], np.asarray(x)[None]).items()}
 
 
 def hb_newton(model, H, Omega, x_prev, nodes=NODES_HIGH, options=NewtonOptions()):
     """Newton at H harmonics from the solution at a lower H (padded with zeros)."""
-    hb = ShipHarmonicBalance(model, H, nodes=nodes)
+    hb = ShipHarmonicBalance(model, H, options=HBOptions(nodes=nodes))
     x0 = np.zeros(hb.n_unknowns)
     x0[:len(x_prev)] = x_prev
     r = newton(lambda z: hb.linearize(z, Omega, False)[:2], x0, options, residual=lambda z: hb.residual(z, Omega))
@@ -161,7 +162,7 @@ def hb_series(cfg, model, Omega):
     if x_last is None:
         raise RuntimeError("no unique solution")
     # quadrature check: the H = 9 solution with 256 instead of 32 nodes per interval
-    hb256 = ShipHarmonicBalance(model, H_TABLE[-1], nodes=256)
+    hb256 = ShipHarmonicBalance(model, H_TABLE[-1], options=HBOptions(nodes=256))
     quad_check = float(np.max(np.abs(hb256.residual(x_last, Omega))))
     for H in H_EXTRA + (H_START,):
         hb, r = hb_newton(model, H, Omega, x_last)

@@ -47,10 +47,12 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 import hbcont  # noqa: E402
-from hbcont.api import add_stability, make_branch, match_jumps  # noqa: E402
 from hbcont.continuation.palc import continue_branch  # noqa: E402
+from hbcont.errors import Termination  # noqa: E402
 from hbcont.options import ContinuationOptions, StabilityOptions  # noqa: E402
-from hbcont.stability.labels import point_multipliers  # noqa: E402
+from hbcont.postprocess.jumps import match_jumps  # noqa: E402
+from hbcont.stability.branch import add_stability  # noqa: E402
+from hbcont.stability.multipliers import point_multipliers  # noqa: E402
 from hbcont.plotting import plot_branch, plot_comparison  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
@@ -271,11 +273,11 @@ def continuation_from(cfg, coeffs, omega, name, stability_options=None):
         runs = [("up", hi, (omega, hi)), ("down", lo, (lo, omega))]
     for tag, end, window in runs:
         res = continue_branch(system, x0, omega, end, options=opts, window=window, lam_name="Omega")
-        b = make_branch(system, res.lam, res.x, name=f"{name}-{tag}" if len(runs) > 1 else name,
-                        kind="continuation",
-                        attrs={"termination": res.termination.value, "message": res.message, "config": cfg.text,
-                               "direction": tag, "counters": dict(res.counters, points=len(res.lam)),
-                               "started_at": omega})
+        b = hbcont.Branch.from_solutions(system, res.lam, res.x, name=f"{name}-{tag}" if len(runs) > 1 else name,
+                                         kind="continuation", termination=res.termination,
+                                         attrs={"message": res.message, "config": cfg.text, "direction": tag,
+                                                "counters": dict(res.counters, points=len(res.lam)),
+                                                "started_at": omega})
         if res.folds:
             idx = np.array([i for i, _ in res.folds], dtype=int)
             b.folds = hbcont.Table(omega=np.array([f.lam for _, f in res.folds]), amplitude=b.amplitude[idx],
@@ -362,7 +364,7 @@ def task_h1(name):
             if not new:
                 break
         found = continuation_from(cfg, new[0], w, f"extra-{attempt + 1}")
-        closed = len(found) == 2 and all(h.termination == "left-window" for h in found)
+        closed = len(found) == 2 and all(h.termination is Termination.LEFT_WINDOW for h in found)
         kind = "isola" if closed else ("detached" if len(found) == 1 else "extra")
         for h in found:
             h.name = h.name.replace("extra", kind)

@@ -132,7 +132,7 @@ def spectrum(cfg, name):
     order = np.argsort(wp)
     return {"name": name, "cfg": cfg, "branch": b, "omega": w, "P": P, "dB": dB, "scale": scale, "peaks": peaks,
             "plot_omega": wp[order], "plot_dB": dp[order], "jumps": len(b.jumps),
-            "termination": b.attrs["termination"]}
+            "termination": b.termination.value}
 
 
 def band_mask(w, band):

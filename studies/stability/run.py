@@ -8,7 +8,7 @@ What it computes is set in ``studies/stability/study.toml`` (README.md explains 
 
 * ``[main]``: the paper's q = 2 ship, rigid and flexible, at H = 7 (``hbcont.trace``
   with the default ``StabilityOptions``: Hill's method).  At evenly spread points
-  of each branch: ``hbcont.stability.floquet.shooting`` (exact orbit, monodromy,
+  of each branch: ``hbcont.stability.shooting`` (exact orbit, monodromy,
   multipliers, HB error) against Hill (the branch's labels and multipliers, and
   Hill with the full truncation H_s = H), with the cost of each.  Every
   Neimark-Sacker / period-doubling point is located again by shooting alone.
@@ -50,16 +50,16 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 import hbcont  # noqa: E402
-from hbcont.api import build_system  # noqa: E402
+from hbcont import build_system  # noqa: E402
 from hbcont.options import StabilityOptions  # noqa: E402
 from hbcont.plotting import plot_branch  # noqa: E402
 from hbcont.solvers.newton import newton  # noqa: E402
-from hbcont.stability.floquet import (ShootingOptions, crossing_kind, locate_stability_change,  # noqa: E402
-                                      multiplier_distance, shooting)
-from hbcont.stability.labels import hill_harmonics, point_multipliers  # noqa: E402
+from hbcont.stability import (ShootingOptions, crossing_kind, locate_stability_change,  # noqa: E402
+                              multiplier_distance, shooting)
+from hbcont.stability.multipliers import hill_harmonics, point_multipliers  # noqa: E402
 from hbcont.stability.monodromy import fastest_frequency  # noqa: E402
 from hbcont.timedomain import SteadyStateOptions, as_ode, state_from_hb, steady_state  # noqa: E402
-from hbcont.timedomain.steady_state import frequency_field, integrate, ivp_settings  # noqa: E402
+from hbcont.timedomain.integrate import frequency_field, integrate, ivp_settings  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
