@@ -13,14 +13,16 @@ module             options
 ``hb``             :class:`HBOptions`
 ``stability``      :class:`StabilityOptions`, :class:`ShootingOptions`
 ``timedomain``     :class:`SteadyStateOptions`, :class:`RampOptions`
+``postprocess``    :class:`AttractorOptions`
 =================  =====================================================
 """
 from .base import IMPLICIT, METHODS, _Options, check_integrator
 from .continuation import ContinuationOptions, FoldCurveOptions, NewtonOptions, PieceOptions, SweepOptions
 from .hb import QUADRATURES, HBOptions
 from .stability import FD_SCHEMES, MONODROMY, ShootingOptions, StabilityOptions
+from .postprocess import AttractorOptions
 from .timedomain import RampOptions, SteadyStateOptions
 
 __all__ = ["NewtonOptions", "SweepOptions", "ContinuationOptions", "PieceOptions", "FoldCurveOptions", "HBOptions", "StabilityOptions",
-           "ShootingOptions", "SteadyStateOptions", "RampOptions", "QUADRATURES", "MONODROMY", "FD_SCHEMES", "METHODS",
+           "ShootingOptions", "SteadyStateOptions", "RampOptions", "AttractorOptions", "QUADRATURES", "MONODROMY", "FD_SCHEMES", "METHODS",
            "IMPLICIT", "check_integrator", "_Options"]
