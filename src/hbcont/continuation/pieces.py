@@ -61,6 +61,35 @@ def add_other_pieces(system, first, lam0, lam1, opts, should_stop, options: Piec
     return pieces[0] if len(pieces) == 1 else join_pieces(pieces)
 
 
+def continue_through(system, x0, lam: float, window, opts: ContinuationOptions, should_stop=None) -> list:
+    """The curve through the solution ``(x0, lam)`` inside ``window = (lo, hi)``, as one or two runs.
+
+    From a window end, one run across the whole window (a detached piece comes back to the end
+    it started from).  From inside, one half in ``[lam, hi]`` and one in ``[lo, lam]``, each
+    stopping where it leaves its half: both halves of a closed curve (an isola) come back to
+    ``lam`` and end with ``LEFT_WINDOW``, a curve that reaches the window ends with ``REACHED_END``.
+    Unlike :func:`add_isolas` the start may come from anywhere (e.g. an independent solver).
+
+    Returns
+    -------
+    list of ``(direction, ContinuationResult)``, direction ``"up"`` (towards hi) or ``"down"``.
+    """
+    lo, hi = window
+    if lam >= hi:
+        runs = [("down", lo, (lo, hi))]
+    elif lam <= lo:
+        runs = [("up", hi, (lo, hi))]
+    else:
+        runs = [("up", hi, (lam, hi)), ("down", lo, (lo, lam))]
+    return [(tag, continue_branch(system, x0, lam, end, options=opts, should_stop=should_stop, window=part,
+                                  lam_name="Omega")) for tag, end, part in runs]
+
+
+def is_closed(runs) -> bool:
+    """Do the two halves of :func:`continue_through` from inside the window form a closed curve (an isola)?"""
+    return len(runs) == 2 and all(r.termination is Termination.LEFT_WINDOW for _, r in runs)
+
+
 def crossing_states(result: ContinuationResult, lam) -> list:
     """Interpolated branch states where the branch crosses ``lam`` (never across pieces)."""
     starts = set(result.counters.get("piece_starts", [0])[1:])
@@ -189,4 +218,5 @@ def trace_window(system, lam0, lam1, opts: ContinuationOptions, should_stop, *, 
 
 
 __all__ = ["trace_window", "start_and_continue", "continue_explained", "add_other_pieces", "add_isolas",
+           "continue_through", "is_closed",
            "crossing_states", "distinct_solutions", "flatten_pieces", "join_pieces", "has_point"]
