@@ -11,8 +11,10 @@ For every case in ``studies/jumps/cases/*.toml`` (first harmonic, H = 1, the pap
   and down sweeps (step 0.005, the paper's method), each sweep jump matched to a fold;
 * an independent count of all first-harmonic solutions at the midpoints of the sweep grid
   (``PaperFirstHarmonic.all_solutions``, the paper's closed form).  Where it finds solutions
-  that no traced curve crosses, a continuation is started from one of them
-  (``continue_branch``, both ways): this finds the isolas, which ``hbcont.trace`` cannot reach;
+  that no traced curve crosses (``Branch.at``: the traced curves' crossings, Newton-corrected), the
+  curve through one of them is traced (``hbcont.continuation.pieces.continue_through``, both ways):
+  this finds the isolas from the independent count, not from the fresh starts that
+  ``hbcont.trace(..., isolas=N)`` searches (the traced branch is the default ``trace``, without isolas);
 * which stable solutions neither sweep visits, and which unstable ones a sweep does visit.
 
 For cases 1, 3 and 6 (rigid and flexible q = 2, and p = q = 2 with C, 40C, 100C), also
@@ -47,8 +49,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 import hbcont  # noqa: E402
-from hbcont.continuation.palc import continue_branch  # noqa: E402
-from hbcont.errors import Termination  # noqa: E402
+from hbcont.analyses.trace import continuation_branch  # noqa: E402
+from hbcont.continuation.pieces import continue_through, is_closed  # noqa: E402
 from hbcont.options import ContinuationOptions, StabilityOptions  # noqa: E402
 from hbcont.postprocess.jumps import match_jumps  # noqa: E402
 from hbcont.stability.branch import add_stability  # noqa: E402
@@ -208,13 +210,6 @@ def describe_sweep(s, folds):
             "max_amplitude": {"omega": s.omega[np.argmax(s.amplitude)], "value": np.max(s.amplitude)}}
 
 
-def stable_crossings(b, w):
-    """Stable solutions of branch b at Omega = w (crossings between two stable points)."""
-    d = np.asarray(b.omega) - w
-    st = np.asarray(b.stable, dtype=bool)
-    return int(np.count_nonzero((d[:-1] * d[1:] < 0) & st[:-1] & st[1:]) + np.count_nonzero((d == 0) & st))
-
-
 def sweep_solutions(sweeps):
     """grid index -> list of (coefficients, stable) of the distinct sweep solutions there."""
     out = {}
@@ -226,77 +221,38 @@ def sweep_solutions(sweeps):
     return out
 
 
-def piece(b, k, name):
-    """Piece k of a branch made of disconnected pieces (``Branch.piece_starts``), as a branch of its own."""
-    starts = list(b.piece_starts()) + [len(b)]
-    lo, hi = starts[k], starts[k + 1]
-    n = len(b)
-    arrays = {key: v[lo:hi] for key, v in b.arrays.items() if v is not None and np.ndim(v) and len(v) == n}
-
-    def rows(t):
-        idx = np.asarray(t.index, dtype=int)
-        keep = (idx >= lo) & (idx < hi)
-        return hbcont.Table(**{c: (v[keep] - lo if c == "index" else v[keep]) for c, v in t.columns.items()})
-
-    attrs = dict(b.attrs)
-    attrs["counters"] = {c: v for c, v in b.attrs.get("counters", {}).items() if c != "piece_starts"}
-    return hbcont.Branch(name=name, kind=b.kind, omega=b.omega[lo:hi], coefficients=b.coefficients[lo:hi],
-                         arrays=arrays, folds=rows(b.folds), bifurcations=rows(b.bifurcations), attrs=attrs)
-
-
-def pieces(b):
-    return [piece(b, k, f"{b.name}-piece-{k + 1}") for k in range(len(b.piece_starts()))]
-
-
 def continuation_from(cfg, coeffs, omega, name, stability_options=None):
-    """The curve through the solution ``coeffs`` at ``omega``, as one or two branches.
+    """The curve through the solution ``coeffs`` at ``omega`` (``pieces.continue_through``), as one or two
+    branches with stability: one run across the window from an edge, the two halves from inside.
 
-    From a window edge: one run across the whole window (a detached branch comes back to the edge
-    it started from).  From inside: one half in [omega, omega_max] and one in [omega_min, omega],
-    each stopping where it leaves its window (both halves of a closed curve, an isola, return to
-    omega).  hbcont.trace starts only at the window edges and from its own start guesses, so this
-    drives hbcont's continue_branch directly.
+    hbcont.trace starts only at the window edges and from its own start guesses; these starts come
+    from the independent closed-form count.
     """
     system = hbcont.build_system(cfg)
     a = cfg.analysis
-    x0 = system.from_coefficients(np.asarray(coeffs, dtype=float))
-    out = []
     opts = ContinuationOptions()   # the config's ds_max, as hbcont.trace uses it
     if a.get("ds_max") is not None:
         opts = opts.replace(ds_max=a["ds_max"], ds0=min(opts.ds0, a["ds_max"]))
-    lo, hi = a["omega_min"], a["omega_max"]
-    if omega >= hi:
-        runs = [("down", lo, (lo, hi))]
-    elif omega <= lo:
-        runs = [("up", hi, (lo, hi))]
-    else:
-        runs = [("up", hi, (omega, hi)), ("down", lo, (lo, omega))]
-    for tag, end, window in runs:
-        res = continue_branch(system, x0, omega, end, options=opts, window=window, lam_name="Omega")
-        b = hbcont.Branch.from_solutions(system, res.lam, res.x, name=f"{name}-{tag}" if len(runs) > 1 else name,
-                                         kind="continuation", termination=res.termination,
-                                         attrs={"message": res.message, "config": cfg.text, "direction": tag,
-                                                "counters": dict(res.counters, points=len(res.lam)),
-                                                "started_at": omega})
-        if res.folds:
-            idx = np.array([i for i, _ in res.folds], dtype=int)
-            b.folds = hbcont.Table(omega=np.array([f.lam for _, f in res.folds]), amplitude=b.amplitude[idx],
-                                   index=idx, precision=np.array([f.precision for _, f in res.folds]),
-                                   status=np.array([f.status for _, f in res.folds], dtype=object))
-        out.append(add_stability(system, b, stability_options))
-    return out
+    runs = continue_through(system, system.from_coefficients(np.asarray(coeffs, dtype=float)), omega,
+                            (a["omega_min"], a["omega_max"]), opts)
+    out = []
+    for tag, res in runs:
+        b = continuation_branch(system, cfg, res, name=f"{name}-{tag}" if len(runs) > 1 else name, direction=tag,
+                                opts=opts, stability=False)
+        b = add_stability(system, b, stability_options)
+        b.attrs.update(started_at=omega, stability=True)
+        out.append(b)
+    return out, is_closed(runs)
 
 
 def known_coefficients(cfg, branches, w):
-    """The solutions of the given branches at Omega = w, Newton-corrected from the branch points."""
+    """The solutions of the given branches at Omega = w, Newton-corrected from their crossings (``Branch.at``)."""
+    system = hbcont.build_system(cfg)
     out = []
     for b in branches:
-        d = np.asarray(b.omega) - w
-        out += [c for c in b.coefficients[d == 0]]
-        for i in np.flatnonzero(d[:-1] * d[1:] < 0):
-            c = b.coefficients[i] + (b.coefficients[i + 1] - b.coefficients[i]) * d[i] / (d[i] - d[i + 1])
+        for c in b.at(w):
             try:
-                sol = hbcont.solve(cfg, w, x0=hbcont.build_system(cfg).from_coefficients(c), stability=False)
+                sol = hbcont.solve(cfg, w, x0=system.from_coefficients(c), stability=False)
                 out.append(sol.coefficients[0])
             except hbcont.ConvergenceError:   # keep the interpolated point (counted, not exact)
                 out.append(c)
@@ -363,8 +319,7 @@ def task_h1(name):
             new = missing(w, PER_DECADE)
             if not new:
                 break
-        found = continuation_from(cfg, new[0], w, f"extra-{attempt + 1}")
-        closed = len(found) == 2 and all(h.termination is Termination.LEFT_WINDOW for h in found)
+        found, closed = continuation_from(cfg, new[0], w, f"extra-{attempt + 1}")
         kind = "isola" if closed else ("detached" if len(found) == 1 else "extra")
         for h in found:
             h.name = h.name.replace("extra", kind)
@@ -375,7 +330,7 @@ def task_h1(name):
     out["runtime_s"]["extra_branches"] = time.perf_counter() - t2
     for b, _ in extra:
         branches[b.name] = b
-    listed = [(pc, "hbcont.trace (a piece of the continuation branch)") for pc in pieces(cont)] + extra
+    listed = [(pc, "hbcont.trace (a piece of the continuation branch)") for pc in cont.pieces()] + extra
     out["curves"] = [dict(describe(b), name=b.name, found_by=how, omega_range=[np.min(b.omega), np.max(b.omega)],
                           starts_and_ends_at=[b.omega[0], b.omega[-1]]) for b, how in listed]
     out["continuation_pieces"] = len(cont.piece_starts())
@@ -392,7 +347,7 @@ def task_h1(name):
         seen = sweep_solutions([branches["sweep-up"], branches["sweep-down"]])
         keys = sorted(k for k in seen if a["omega_min"] + 1e-9 < k * STEP < a["omega_max"] - 1e-9)
         w = np.array([k * STEP for k in keys])
-        n_st = np.array([sum(stable_crossings(b, x) for b in curves) for x in w])
+        n_st = np.array([sum(b.solution_count(x, stable=True) for b in curves) for x in w])
         n_seen = np.array([sum(st for _, st in seen[k]) for k in keys])
         out["stable_solutions_missed_by_both_sweeps"] = ranges(w, n_st > n_seen, STEP)
         out["unstable_solutions_visited_by_a_sweep"] = ranges(
@@ -429,7 +384,7 @@ def task_h7_isola(name, seeds):
     for k, seed in enumerate(seeds):
         c = np.zeros(15)
         c[:3] = seed["coefficients"]
-        halves = continuation_from(cfg, c, seed["omega"], f"isola-{k + 1}", stability_options=H7_STABILITY)
+        halves, _ = continuation_from(cfg, c, seed["omega"], f"isola-{k + 1}", stability_options=H7_STABILITY)
         branches += halves
         out += [dict(describe(b), name=b.name, omega_range=[np.min(b.omega), np.max(b.omega)],
                      starts_and_ends_at=[b.omega[0], b.omega[-1]]) for b in halves]
@@ -536,7 +491,7 @@ def load(name, H=1):
 def curves(name, H=1):
     """The continuation branch and the extra branches (detached, isolas) of a case."""
     br = load(name, H)
-    out = pieces(br["continuation"]) + [b for k, b in br.items() if k.startswith(("detached", "isola", "extra"))]
+    out = br["continuation"].pieces() + [b for k, b in br.items() if k.startswith(("detached", "isola", "extra"))]
     return out + (load_isolas_h7(name) if H == 7 else [])
 
 
@@ -562,7 +517,7 @@ def panel(ax, name, quantity, title, *, reference=None, xlim=None, h7=False, leg
                     label="linear isolator (p = q = 1)", mark_folds=False)
     plot_comparison({k: br[k] for k in MAIN_KEYS if k in br}, quantity, ax=ax)
     labelled = set()
-    extra = [(f"detached-{k}", pc) for k, pc in enumerate(pieces(br["continuation"])[1:])]
+    extra = [(f"detached-{k}", pc) for k, pc in enumerate(br["continuation"].pieces()[1:])]
     for key, b in extra + list(br.items()):
         if key.startswith(("detached", "isola", "extra")):
             color = "tab:purple" if key.startswith("detached") else "tab:pink"
