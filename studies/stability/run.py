@@ -51,13 +51,14 @@ import numpy as np  # noqa: E402
 
 import hbcont  # noqa: E402
 from hbcont import build_system  # noqa: E402
-from hbcont.options import StabilityOptions  # noqa: E402
+from hbcont.options import AttractorOptions, StabilityOptions  # noqa: E402
 from hbcont.plotting import plot_branch  # noqa: E402
+from hbcont.postprocess.attractors import (amplitude_spectrum, classify_attractor, growth_rate,  # noqa: E402
+                                           spectrum_peaks)
 from hbcont.solvers.newton import newton  # noqa: E402
 from hbcont.stability import (ShootingOptions, crossing_kind, locate_stability_change,  # noqa: E402
                               multiplier_distance, shooting)
-from hbcont.stability.multipliers import hill_harmonics, point_multipliers  # noqa: E402
-from hbcont.stability.monodromy import fastest_frequency  # noqa: E402
+from hbcont.stability.multipliers import choose_method, hill_harmonics, is_stable, point_multipliers  # noqa: E402
 from hbcont.timedomain import SteadyStateOptions, as_ode, state_from_hb, steady_state  # noqa: E402
 from hbcont.timedomain.integrate import frequency_field, integrate, ivp_settings  # noqa: E402
 
@@ -68,7 +69,6 @@ FIGURES = ROOT / "docs" / "figures"
 SUMMARY = HERE / "summary.json"
 STUDY = tomllib.loads((HERE / "study.toml").read_text())
 
-TOL = StabilityOptions().tol
 #: the stability methods compared with shooting: the library default ("auto": Hill where its truncated
 #: spectrum resolves the system, else the monodromy of the HB orbit's variational equations), Hill alone
 #: at the default truncation, Hill alone with H_s = H whatever the state size, and that monodromy alone
@@ -77,13 +77,11 @@ METHODS = {"default": StabilityOptions(), "hill": StabilityOptions(method="hill"
            "hb_monodromy": StabilityOptions(method="monodromy")}
 HILL_FULL = METHODS["hill_full"]
 TD_RTOL, TD_ATOL = 1e-10, 1e-12                   # time-domain runs (DOP853, restarted at the kinks)
-PERIODIC_TOL = 1e-5        # period-end states repeating to this (relative) count as period-m
-APPROACH_TOL = 1e-3        # ... below this and halving per classify_points periods: approaching period-m
-ORBIT_TOL = 1e-3           # within this of the analysed orbit: "back on the orbit"
-SATURATION = 1e-1          # below this distance from the orbit: still growing
-MAX_ORDER = 12             # largest period-m tested
+#: what the period-end states settle on (hbcont.postprocess.attractors; the defaults: back on the orbit
+#: within 1e-3, still growing below 1e-1, period-m when repeating to 1e-5, approaching it below 1e-3 and
+#: halving per classify_points periods, m <= 12; growth rate fitted from period 50 until the distance is 1e-1)
+ATTRACTOR = AttractorOptions()
 SUB_SAMPLES = 64           # samples per period of the subharmonic figure
-GROWTH_SKIP, GROWTH_CAP, GROWTH_MIN = 50, 1e-1, 10   # linear-growth window of growth_rate
 
 plt.rcParams.update({"font.size": 9, "axes.labelsize": 10, "legend.fontsize": 8, "lines.linewidth": 1.2,
                      "savefig.dpi": 160, "figure.dpi": 100})
@@ -106,10 +104,6 @@ def marks(branch):
 def distance_to_marks(branch, omega):
     m = marks(branch)
     return float(np.min(np.abs(m - omega))) if m.size else float("inf")
-
-
-def label(mu):
-    return bool(np.max(np.abs(mu)) <= 1.0 + TOL)
 
 
 def modulus_difference(a, b):
@@ -149,12 +143,11 @@ def jsonable(v):
 
 # ------------------------------------------------------------------ Hill vs shooting at one point
 def auto_choice(system, x, W):
-    """Which route ``StabilityOptions()`` (method "auto") takes at this point: "hill" or "monodromy"."""
+    """Which route ``StabilityOptions()`` (method "auto") takes at this point: "hill" or "monodromy"
+    (the library's own rule, ``choose_method``, on the variational system ``point_multipliers`` uses)."""
     opts = StabilityOptions()
-    psys = system.variational_system(x, W, 2 * system.harmonics)
-    Hs = hill_harmonics(system, opts, psys.n)
-    resolved = fastest_frequency(psys) <= (Hs + 0.5) * psys.Omega
-    return "hill" if resolved or system.harmonics < opts.monodromy_min_harmonics else "monodromy"
+    psys = system.variational_system(x, W, 2 * system.harmonics, mode_cutoff=opts.mode_cutoff)
+    return choose_method(system, psys, hill_harmonics(system, opts, psys.n), opts)
 
 
 def compare_point(system, branch, i, shoot_options=ShootingOptions(), methods=tuple(METHODS)):
@@ -173,7 +166,7 @@ def compare_point(system, branch, i, shoot_options=ShootingOptions(), methods=tu
            "t_shooting": res.runtime, "multipliers": res.multipliers, "auto": auto_choice(system, x, W)}
     for m in methods:
         mu, t = timed(point_multipliers, system, x, W, METHODS[m])
-        row[f"stable_{m}"] = bool(branch.stable[i]) if m == "default" else label(mu)
+        row[f"stable_{m}"] = bool(branch.stable[i]) if m == "default" else is_stable(mu, METHODS["default"])
         row[f"max_modulus_{m}"] = float(np.max(np.abs(mu)))
         row[f"t_{m}"] = t
         ok = res.converged
@@ -374,7 +367,7 @@ def task_search(base, C, a):
         d = min(td["inside"] * width, td["max_inside"])
         checks = {}
         for tag, direction in (("inside", step), ("outside", -step)):
-            got = _branch_at(branch, i, direction, d)
+            got = branch.walk(i, d, direction)
             if got is None:
                 continue
             W, c = got
@@ -386,8 +379,10 @@ def task_search(base, C, a):
             mu7 = point_multipliers(sys7, x7, W, StabilityOptions())
             mu7h = point_multipliers(sys7, x7, W, METHODS["hill"])
             checks[tag] = {"omega": W, "status": res.status.value, "stable": res.is_stable(),
-                           "hill7_stable": label(mu7), "hill7_max_modulus": float(np.max(np.abs(mu7))),
-                           "hill7_pure_stable": label(mu7h), "hill7_pure_max_modulus": float(np.max(np.abs(mu7h))),
+                           "hill7_stable": is_stable(mu7, METHODS["default"]),
+                           "hill7_max_modulus": float(np.max(np.abs(mu7))),
+                           "hill7_pure_stable": is_stable(mu7h, METHODS["default"]),
+                           "hill7_pure_max_modulus": float(np.max(np.abs(mu7h))),
                            "max_modulus": res.max_modulus, "kind": crossing_kind(res.multipliers),
                            "critical": res.multipliers[:2], "hb_error_relative": res.hb_error_relative,
                            "state": res.initial_state}
@@ -399,30 +394,6 @@ def task_search(base, C, a):
            "points": len(branch), "termination": branch.termination, "trace_seconds": t_trace,
            "bifurcations": others, "intervals": found}
     return out, [branch]
-
-
-def _branch_at(branch, i, direction, d):
-    """(Omega, coefficients) at |Omega - Omega_i| = d walking from point i along the branch (interpolated).
-
-    Stops at a turning point of Omega (a fold): then the target is halfway to it.  None at the branch end.
-    """
-    w0 = float(branch.omega[i])
-    j = i
-    sign = 0.0
-    while 0 <= j + direction < len(branch):
-        k = j + direction
-        step = float(branch.omega[k] - branch.omega[j])
-        if sign == 0.0:
-            sign = np.sign(step)
-        elif np.sign(step) != sign:                  # Omega turns back: a fold between j and k
-            d = 0.5 * abs(float(branch.omega[j]) - w0)
-            return _branch_at(branch, i, direction, d) if d > 0 else None
-        if abs(float(branch.omega[k]) - w0) >= d:
-            W = w0 + sign * d
-            t = (W - float(branch.omega[j])) / step
-            return W, (1.0 - t) * branch.coefficients[j] + t * branch.coefficients[k]
-        j = k
-    return None
 
 
 def _solve7(sys7, c, H, H7, W):
@@ -462,67 +433,14 @@ def task_timedomain(key, base, C, a, omega, state, multipliers):
         s, t = run.state, t + P / n_sub
         delta.append(s[0])
     seconds = time.perf_counter() - t0
-    verdict = classify(ends, s_star, scale, td["classify_points"])
-    verdict["growth_per_period"] = growth_rate(ends, s_star, scale)
-    spec = np.abs(np.fft.rfft((np.array(delta) - np.mean(delta)) * np.hanning(len(delta)))) / len(delta)
-    freq = np.fft.rfftfreq(len(delta), d=P / n_sub) * 2.0 * np.pi / omega      # in units of Omega
-    peaks = _peaks(freq, spec)
+    verdict = classify_attractor(ends, s_star, scale, td["classify_points"], ATTRACTOR)
+    verdict["growth_per_period"] = growth_rate(ends, s_star, scale, ATTRACTOR)
+    freq, spec = amplitude_spectrum(delta, P / n_sub, omega)      # freq in units of Omega
+    peaks = spectrum_peaks(freq, spec)
     return {"key": key, "omega": omega, "periods": periods, "seconds": seconds, "verdict": verdict,
             "cpu_seconds": time.process_time() - cpu,
             "max_modulus": mod, "spectrum_peaks": peaks}, {"ends": ends[:, :2], "freq": freq, "spectrum": spec,
                                                            "orbit": s_star[:2]}
-
-
-def classify(ends, s_star, scale, last):
-    """What the period-end states settle on, from the last ``last`` of them (and the ``last`` before).
-
-    * within ORBIT_TOL of the analysed orbit: back on it (the instability is refuted);
-    * still within SATURATION of it: the perturbation grows but has not saturated yet;
-    * period-m (m <= MAX_ORDER): the states repeat every m periods to PERIODIC_TOL, or "approaching
-      period-m" when the mismatch is below APPROACH_TOL and at most half that of the ``last`` before
-      (lightly damped: the approach takes many periods);
-    * otherwise neither (a closed curve in the section is a torus: quasi-periodic motion).
-    """
-    tail, prev = ends[-last:], ends[-2 * last:-last]
-    d_orbit = float(np.max(np.abs(tail - s_star)) / scale)
-    out = {"distance_to_orbit": d_orbit, "left": bool(np.max(np.abs(ends - s_star)) / scale > ORBIT_TOL)}
-    if d_orbit < ORBIT_TOL:
-        return dict(out, attractor="period-1 (the analysed orbit)", order=1)
-    if d_orbit < SATURATION:
-        return dict(out, attractor=f"growing, not saturated after {len(ends) - 1} periods", order=0)
-    for m in range(1, MAX_ORDER + 1):
-        d_now = float(np.max(np.abs(tail[m:] - tail[:-m])) / scale)
-        d_before = float(np.max(np.abs(prev[m:] - prev[:-m])) / scale) if len(prev) > m else float("inf")
-        name = f"period-{m}" + (" (another period-1 orbit)" if m == 1 else "")
-        if d_now < PERIODIC_TOL:
-            return dict(out, attractor=name, order=m, mismatch=d_now)
-        if d_now < APPROACH_TOL and d_now <= 0.5 * d_before:
-            return dict(out, attractor=f"approaching {name}", order=m, mismatch=d_now, mismatch_before=d_before)
-    spread = float(np.max(np.ptp(tail, axis=0)) / scale)
-    return dict(out, attractor="not periodic up to period 12 (quasi-periodic or chaotic)", order=0, spread=spread)
-
-
-def growth_rate(ends, s_star, scale):
-    """exp(slope) of a least-squares fit of log |s_k - s*| over the linear phase of the growth.
-
-    The linear phase runs from period min(GROWTH_SKIP, end / 3) (after the decay of the stable
-    components) to ``end``, the first period at which the distance reaches GROWTH_CAP (saturation);
-    nan when it holds fewer than GROWTH_MIN periods.
-    """
-    dist = np.max(np.abs(ends - s_star), axis=1) / scale
-    end = int(np.argmax(dist >= GROWTH_CAP)) if np.any(dist >= GROWTH_CAP) else dist.size
-    start = min(GROWTH_SKIP, end // 3)
-    if end - start < GROWTH_MIN:
-        return float("nan")
-    k = np.arange(start, end)
-    return float(np.exp(np.polyfit(k, np.log(dist[start:end]), 1)[0]))
-
-
-def _peaks(freq, spec, count=6):
-    """The largest local maxima of a spectrum as (frequency / Omega, amplitude)."""
-    i = np.nonzero((spec[1:-1] > spec[:-2]) & (spec[1:-1] >= spec[2:]))[0] + 1
-    top = i[np.argsort(-spec[i])[:count]]
-    return [(float(freq[k]), float(spec[k])) for k in sorted(top)]
 
 
 @_cpu
@@ -538,12 +456,11 @@ def task_ns_prepare():
     i, j = sorted(int(r["index"]) for r in rows[:2])
     out = []
     for W in ns["omegas"]:
-        k = next((k for k in range(i, j) if (branch.omega[k] - W) * (branch.omega[k + 1] - W) <= 0), None)
-        if k is None:
+        inside = [n for n, (k, t) in enumerate(zip(*branch.crossings(W))) if i <= k + t <= j]
+        if not inside:
             out.append({"omega": W, "status": "outside the interval"})
             continue
-        t = (W - branch.omega[k]) / (branch.omega[k + 1] - branch.omega[k])
-        x7 = _solve7(sys7, (1 - t) * branch.coefficients[k] + t * branch.coefficients[k + 1], H, H7, W)
+        x7 = _solve7(sys7, branch.at(W)[inside[0]], H, H7, W)
         res = shooting(sys7, x7, W) if x7 is not None else None
         out.append({"omega": W, "status": res.status.value if res else "newton-failed",
                     "stable": res.is_stable() if res else None, "max_modulus": res.max_modulus if res else None,
