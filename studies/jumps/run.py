@@ -2,7 +2,7 @@
 
 Run from the repository root:
 
-    python3 studies/jumps/run.py [--workers 2] [--figures-only]
+    python3 studies/jumps/run.py [--workers 2] [--figures-only] [--quick]
 
 For every case in ``studies/jumps/cases/*.toml`` (first harmonic, H = 1, the paper's order):
 
@@ -84,6 +84,12 @@ CASES = (
 H7_CASES = ("flexible_p1_q2", "flexible_p2_q2", "flexible_p2_q2_40C", "flexible_p2_q2_100C",
             "rigid_p1_q2", "rigid_p2_q2", "rigid_p2_q2_40C", "rigid_p2_q2_100C")
 MAIN_KEYS = ("continuation", "sweep-up", "sweep-down")
+SHIPS = ("flexible", "rigid")                              # of the p = q = 2 C scan and fold curves
+#: ``--quick``: a smoke run of every task on one case with an isola (and its H = 7 continuation), its linear
+#: reference and the rigid ship's C scan and fold curves; writes results/jumps/quick/ (summary and one
+#: figure), never the committed summary.json and docs/figures
+QUICK = {"cases": ("flexible_p1_q2",), "references": ("flexible_p1_q1",), "h7": ("flexible_p1_q2",),
+         "ships": ("rigid",)}
 # Hill's method at H = 7 uses H_s = 7 harmonics (a 180 x 180 matrix for the flexible ship).  hbcont's
 # default StabilityOptions.max_size = 96 caps H_s at 3 for the flexible ship, which mislabels the
 # low-frequency (superharmonic) region; see docs/jumps.md.
@@ -659,17 +665,53 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--workers", type=int, default=2, help="worker processes (default 2)")
     ap.add_argument("--figures-only", action="store_true", help="redraw the figures from results/jumps/*.h5")
+    ap.add_argument("--quick", action="store_true", help="smoke run of every task on a few cases (see QUICK; "
+                                                        "writes results/jumps/quick/, not the docs)")
     args = ap.parse_args(argv)
     if args.figures_only:
         figures()
         return
-    RESULTS.mkdir(parents=True, exist_ok=True)
+    sel = QUICK if args.quick else {"cases": CASES, "references": REFERENCES, "h7": H7_CASES, "ships": SHIPS}
+    summary_path = RESULTS / "quick" / "summary.json" if args.quick else SUMMARY
+    summary_path.parent.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
+    results = compute(sel, args.workers)
+    t_compute = time.perf_counter() - t0
+    h1 = sel["cases"] + sel["references"]
+    summary = {
+        "description": "studies/jumps/run.py: the paper's cases with jumps (Figs. 11-16); see docs/jumps.md",
+        "hbcont_version": hbcont.__version__, "sweep_step": STEP, "solution_count_per_decade": PER_DECADE,
+        "cases": {n: results[("h1", n)] for n in h1},
+        "H7": {n: results[("h7", n)] for n in sel["h7"]},
+        "H7_isolas": {n: r for (k, n), r in results.items() if k == "h7_isola"},
+        "fold_shift_H1_to_H7": {n: fold_shifts(results[("h1", n)]["continuation"], results[("h7", n)])
+                                for n in sel["h7"]},
+        "C_scan_p2_q2": {s: results[("cscan", s)] for s in reversed(sel["ships"])},
+        "fold_curves_in_C_p2_q2": {s: results[("fold_curves", s)] for s in reversed(sel["ships"])},
+        "library_state": library_state(),
+    }
+    summary_path.write_text(json.dumps(plain(summary), indent=1) + "\n")
+    if args.quick:
+        figure_pair(["flexible_p1_q2"], ["flexible ship, p = 1, q = 2, H = 1 and H = 7 (--quick)"],
+                    summary_path.parent / "jumps_fig12_zoom.png", reference="flexible_p1_q1", xlim=(1.05, 1.45),
+                    h7=True)
+    else:
+        figures()
+    summary["runtime_s"] = {"compute": t_compute, "figures": time.perf_counter() - t0 - t_compute,
+                            "total": time.perf_counter() - t0, "workers": args.workers}
+    summary_path.write_text(json.dumps(plain(summary), indent=1) + "\n")
+    print(f"total {summary['runtime_s']['total']:.0f} s; wrote {summary_path.relative_to(ROOT)}, "
+          f"results/jumps/*.h5 and {'results/jumps/quick/' if args.quick else 'docs/figures/jumps_'}*.png")
+
+
+def compute(sel, workers):
+    """Run the tasks of the selected cases in a process pool (the H = 7 isolas once their H = 1 seeds are known)."""
+    RESULTS.mkdir(parents=True, exist_ok=True)
     # longest first, so that the two workers finish together
-    tasks = ([("h7", n) for n in H7_CASES] + [("fold_curves", s) for s in ("flexible", "rigid")]
-             + [("h1", n) for n in CASES + REFERENCES] + [("cscan", s) for s in ("flexible", "rigid")])
+    tasks = ([("h7", n) for n in sel["h7"]] + [("fold_curves", s) for s in sel["ships"]]
+             + [("h1", n) for n in sel["cases"] + sel["references"]] + [("cscan", s) for s in sel["ships"]])
     results = {}
-    with ProcessPoolExecutor(max_workers=args.workers) as pool:
+    with ProcessPoolExecutor(max_workers=workers) as pool:
         pending = {pool.submit(run_task, t) for t in tasks}
         while pending:
             done, pending = wait(pending, return_when=FIRST_COMPLETED)
@@ -679,28 +721,9 @@ def main(argv=None):
                 rt = res["runtime_s"]["total"] if kind == "h1" else res.get("runtime_s", 0.0)
                 print(f"{kind:11s} {name:22s} {rt:6.1f} s", flush=True)
                 seeds = [sd for sd in res.get("extra_seeds", []) if sd["kind"] == "isola"] if kind == "h1" else []
-                if name in H7_CASES and seeds:
+                if name in sel["h7"] and seeds:
                     pending.add(pool.submit(run_task, ("h7_isola", name, seeds)))
-    t_compute = time.perf_counter() - t0
-    summary = {
-        "description": "studies/jumps/run.py: the paper's cases with jumps (Figs. 11-16); see docs/jumps.md",
-        "hbcont_version": hbcont.__version__, "sweep_step": STEP, "solution_count_per_decade": PER_DECADE,
-        "cases": {n: results[("h1", n)] for n in CASES + REFERENCES},
-        "H7": {n: results[("h7", n)] for n in H7_CASES},
-        "H7_isolas": {n: r for (k, n), r in results.items() if k == "h7_isola"},
-        "fold_shift_H1_to_H7": {n: fold_shifts(results[("h1", n)]["continuation"], results[("h7", n)])
-                                for n in H7_CASES},
-        "C_scan_p2_q2": {s: results[("cscan", s)] for s in ("rigid", "flexible")},
-        "fold_curves_in_C_p2_q2": {s: results[("fold_curves", s)] for s in ("rigid", "flexible")},
-        "library_state": library_state(),
-    }
-    SUMMARY.write_text(json.dumps(plain(summary), indent=1) + "\n")
-    figures()
-    summary["runtime_s"] = {"compute": t_compute, "figures": time.perf_counter() - t0 - t_compute,
-                            "total": time.perf_counter() - t0, "workers": args.workers}
-    SUMMARY.write_text(json.dumps(plain(summary), indent=1) + "\n")
-    print(f"total {summary['runtime_s']['total']:.0f} s; wrote {SUMMARY.relative_to(ROOT)}, "
-          f"results/jumps/*.h5 and docs/figures/jumps_*.png")
+    return results
 
 
 if __name__ == "__main__":
