@@ -90,9 +90,8 @@ def _rows_between(table: Table, lo: int, hi: int) -> Table:
 
 def _interpolate(v: np.ndarray, idx: np.ndarray, frac: np.ndarray) -> np.ndarray:
     """``(1 - t) v[i] + t v[i + 1]`` per row (``v[i]`` itself where t = 0)."""
-    nxt = np.minimum(idx + 1, len(v) - 1)
     t = frac.reshape((-1,) + (1,) * (v.ndim - 1))
-    return (1.0 - t) * v[idx] + t * v[nxt]
+    return (1.0 - t) * v[idx] + t * v[np.minimum(idx + 1, len(v) - 1)]
 
 
 def _jumps_empty():
@@ -243,61 +242,66 @@ class Branch:
     def pieces(self) -> list:
         """One branch per connected piece (:meth:`piece_starts`), named ``"<name>-piece-<k>"``, k = 1, 2, ...
 
-        Per-point arrays and coefficients are sliced; the special-point tables keep their rows
-        inside the piece (indices counted from its start); ``attrs`` are copied, their counters
-        without ``piece_starts``; kind and termination (of the whole computation) are this branch's.
+        Returns
+        -------
+        list of Branch
+            Arrays and tables sliced (indices from the piece's start), counters without ``piece_starts``.
         """
-        n = len(self)
-        edges = list(self.piece_starts()) + [n]
-        counters = self.attrs.get("counters", {})
-        attrs = dict(self.attrs, counters={c: v for c, v in counters.items() if c != "piece_starts"})
+        n, edges = len(self), list(self.piece_starts()) + [len(self)]
+        counters = {c: v for c, v in self.attrs.get("counters", {}).items() if c != "piece_starts"}
         out = []
         for k, (lo, hi) in enumerate(zip(edges[:-1], edges[1:])):
             arrays = {key: v[lo:hi] for key, v in self.arrays.items() if v is not None and np.ndim(v) and len(v) == n}
             tables = {t: _rows_between(getattr(self, t), lo, hi) for t in ("folds", "bifurcations", "jumps", "cusps")}
             out.append(Branch(name=f"{self.name}-piece-{k + 1}", kind=self.kind, omega=self.omega[lo:hi],
-                              coefficients=self.coefficients[lo:hi], arrays=arrays, attrs=dict(attrs),
-                              termination=self.termination, **tables))
+                              coefficients=self.coefficients[lo:hi], arrays=arrays,
+                              attrs=dict(self.attrs, counters=dict(counters)), termination=self.termination, **tables))
         return out
 
     def crossings(self, omega: float, stable: bool | None = None) -> tuple:
-        """Where the branch passes ``omega``: segment starts i and fractions t, in branch order.
+        """Where the branch passes ``omega``, in branch order, never between two pieces.
 
-        A point at ``omega`` is ``(i, 0)``; a crossing strictly between linked neighbours i, i + 1
-        (never between two pieces) is ``(i, t)`` with ``t = (omega - omega_i) / (omega_{i+1} - omega_i)``
-        in (0, 1).  ``stable=True`` keeps the stable points and the crossings between two stable
-        points, ``stable=False`` the others (needs the ``stable`` array).
+        Parameters
+        ----------
+        omega : float
+        stable : bool, optional
+            True: the stable points and crossings between two stable points; False: the others; None: all.
 
         Returns
         -------
-        index : (m,) int array
-        fraction : (m,) float array
+        index, fraction : (m,) arrays
+            ``(i, 0)``: a point at omega; ``(i, t)``, 0 < t < 1: linear between linked neighbours i, i + 1.
         """
         w = np.asarray(self.omega, dtype=float)
         d = w - omega
-        seg = np.flatnonzero((np.sign(d[:-1]) * np.sign(d[1:]) < 0) & self._links())
-        hit = np.flatnonzero(d == 0)
+        seg, hit = np.flatnonzero((np.sign(d[:-1]) * np.sign(d[1:]) < 0) & self._links()), np.flatnonzero(d == 0)
         if stable is not None:
             st = np.asarray(self.stable, dtype=bool)
-            seg = seg[(st[seg] & st[seg + 1]) == bool(stable)]
-            hit = hit[st[hit] == bool(stable)]
+            seg, hit = seg[(st[seg] & st[seg + 1]) == bool(stable)], hit[st[hit] == bool(stable)]
         idx = np.concatenate([hit, seg]).astype(int)
         frac = np.concatenate([np.zeros(hit.size), (omega - w[seg]) / (w[seg + 1] - w[seg])])
         order = np.lexsort((frac, idx))
         return idx[order], frac[order]
 
     def at(self, omega: float, stable: bool | None = None, values: str = "coefficients") -> np.ndarray:
-        """The branch's ``values`` (``"coefficients"`` or a per-point array) interpolated linearly at every
-        crossing of ``omega`` (:meth:`crossings`), one row per crossing."""
+        """``values`` (``"coefficients"`` or a per-point array) at every :meth:`crossings` of ``omega``.
+
+        Returns
+        -------
+        (m, ...) array
+            One row per crossing ``(i, t)``: ``(1 - t) v_i + t v_{i+1}``.
+        """
         v = self.coefficients if values == "coefficients" else self.arrays[values]
         return _interpolate(np.asarray(v), *self.crossings(omega, stable))
 
     def walk(self, i: int, distance: float, direction: int = 1):
-        """``(omega, coefficients)`` at ``|omega - omega_i| = distance``, walking from point i along the branch.
+        """The point at ``|omega - omega_i| = distance`` walking from point i (``direction`` +1 or -1 in index).
 
-        ``direction`` +1 walks towards higher indices, -1 towards lower.  Where omega turns back
-        (a fold) first, the target becomes half the distance reached there.  None at the end of
-        the branch or of the piece (the walk never crosses to another piece).
+        Returns
+        -------
+        (omega, coefficients) or None
+            Interpolated; the distance halved to the one reached where omega turns back first (a fold);
+            None at the end of the branch or of its piece (the walk never goes onto another piece).
         """
         w, link = np.asarray(self.omega, dtype=float), self._links()
         j, sign = i, 0.0
@@ -310,14 +314,13 @@ class Branch:
                 half = 0.5 * abs(w[j] - w[i])
                 return self.walk(i, half, direction) if half > 0 else None
             if abs(w[k] - w[i]) >= distance:
-                target = w[i] + sign * distance
-                t = (target - w[j]) / step
-                return float(target), (1.0 - t) * self.coefficients[j] + t * self.coefficients[k]
+                t = (w[i] + sign * distance - w[j]) / step
+                return float(w[i] + sign * distance), (1.0 - t) * self.coefficients[j] + t * self.coefficients[k]
             j = k
         return None
 
     def solution_count(self, omega: float, stable: bool | None = None) -> int:
-        """How many points of the branch lie at ``omega`` (crossings of the vertical line; see :meth:`crossings`)."""
+        """How many points of the branch lie at ``omega`` (the :meth:`crossings` of the vertical line)."""
         return int(self.crossings(omega, stable)[0].size)
 
     def jump_regions(self) -> list:

@@ -70,9 +70,22 @@ def continue_through(system, x0, lam: float, window, opts: ContinuationOptions, 
     ``lam`` and end with ``LEFT_WINDOW``, a curve that reaches the window ends with ``REACHED_END``.
     Unlike :func:`add_isolas` the start may come from anywhere (e.g. an independent solver).
 
+    Parameters
+    ----------
+    system : Residual
+        :class:`hbcont._typing.Residual`.
+    x0 : (n,) array
+        A solution (or a good start) at ``lam``.
+    lam : float
+    window : (lo, hi)
+    opts : ContinuationOptions
+    should_stop : callable, optional
+        Polled at every step.
+
     Returns
     -------
-    list of ``(direction, ContinuationResult)``, direction ``"up"`` (towards hi) or ``"down"``.
+    list of (direction, ContinuationResult)
+        direction ``"up"`` (towards hi) or ``"down"``.
     """
     lo, hi = window
     if lam >= hi:
@@ -86,7 +99,11 @@ def continue_through(system, x0, lam: float, window, opts: ContinuationOptions, 
 
 
 def is_closed(runs) -> bool:
-    """Do the two halves of :func:`continue_through` from inside the window form a closed curve (an isola)?"""
+    """Do the two halves of :func:`continue_through` from inside the window form a closed curve (an isola)?
+
+    True when there are two runs and both ended with ``LEFT_WINDOW`` (each came back to the start
+    frequency instead of reaching an end of the window).
+    """
     return len(runs) == 2 and all(r.termination is Termination.LEFT_WINDOW for _, r in runs)
 
 
