@@ -78,6 +78,22 @@ def _cusps_empty():
                        dtypes={"index": int, "status": object})
 
 
+def _rows_between(table: Table, lo: int, hi: int) -> Table:
+    """The rows of a special-point table with lo <= index < hi, indices shifted by -lo."""
+    cols = table.columns
+    if "index" not in cols:
+        return table
+    idx = np.asarray(cols["index"], dtype=int)
+    keep = (idx >= lo) & (idx < hi)
+    return Table(**{c: (v[keep] - lo if c == "index" else v[keep]) for c, v in cols.items()})
+
+
+def _interpolate(v: np.ndarray, idx: np.ndarray, frac: np.ndarray) -> np.ndarray:
+    """``(1 - t) v[i] + t v[i + 1]`` per row (``v[i]`` itself where t = 0)."""
+    t = frac.reshape((-1,) + (1,) * (v.ndim - 1))
+    return (1.0 - t) * v[idx] + t * v[np.minimum(idx + 1, len(v) - 1)]
+
+
 def _jumps_empty():
     return Table.empty("omega_before", "omega_after", "amplitude_before", "amplitude_after",
                        "index", "cause", dtypes={"index": int, "cause": object})
@@ -223,11 +239,89 @@ class Branch:
                 link[s - 1] = False
         return link
 
-    def solution_count(self, omega: float) -> int:
-        """How many points of the branch lie at ``omega`` (crossings of the vertical line)."""
-        d = np.asarray(self.omega) - omega
-        cross = (np.sign(d[:-1]) * np.sign(d[1:]) < 0) & self._links()
-        return int(np.count_nonzero(cross) + np.count_nonzero(d == 0))
+    def pieces(self) -> list:
+        """One branch per connected piece (:meth:`piece_starts`), named ``"<name>-piece-<k>"``, k = 1, 2, ...
+
+        Returns
+        -------
+        list of Branch
+            Arrays and tables sliced (indices from the piece's start), counters without ``piece_starts``.
+        """
+        n, edges = len(self), list(self.piece_starts()) + [len(self)]
+        counters = {c: v for c, v in self.attrs.get("counters", {}).items() if c != "piece_starts"}
+        out = []
+        for k, (lo, hi) in enumerate(zip(edges[:-1], edges[1:])):
+            arrays = {key: v[lo:hi] for key, v in self.arrays.items() if v is not None and np.ndim(v) and len(v) == n}
+            tables = {t: _rows_between(getattr(self, t), lo, hi) for t in ("folds", "bifurcations", "jumps", "cusps")}
+            out.append(Branch(name=f"{self.name}-piece-{k + 1}", kind=self.kind, omega=self.omega[lo:hi],
+                              coefficients=self.coefficients[lo:hi], arrays=arrays,
+                              attrs=dict(self.attrs, counters=dict(counters)), termination=self.termination, **tables))
+        return out
+
+    def crossings(self, omega: float, stable: bool | None = None) -> tuple:
+        """Where the branch passes ``omega``, in branch order, never between two pieces.
+
+        Parameters
+        ----------
+        omega : float
+        stable : bool, optional
+            True: the stable points and crossings between two stable points; False: the others; None: all.
+
+        Returns
+        -------
+        index, fraction : (m,) arrays
+            ``(i, 0)``: a point at omega; ``(i, t)``, 0 < t < 1: linear between linked neighbours i, i + 1.
+        """
+        w = np.asarray(self.omega, dtype=float)
+        d = w - omega
+        seg, hit = np.flatnonzero((np.sign(d[:-1]) * np.sign(d[1:]) < 0) & self._links()), np.flatnonzero(d == 0)
+        if stable is not None:
+            st = np.asarray(self.stable, dtype=bool)
+            seg, hit = seg[(st[seg] & st[seg + 1]) == bool(stable)], hit[st[hit] == bool(stable)]
+        idx = np.concatenate([hit, seg]).astype(int)
+        frac = np.concatenate([np.zeros(hit.size), (omega - w[seg]) / (w[seg + 1] - w[seg])])
+        order = np.lexsort((frac, idx))
+        return idx[order], frac[order]
+
+    def at(self, omega: float, stable: bool | None = None, values: str = "coefficients") -> np.ndarray:
+        """``values`` (``"coefficients"`` or a per-point array) at every :meth:`crossings` of ``omega``.
+
+        Returns
+        -------
+        (m, ...) array
+            One row per crossing ``(i, t)``: ``(1 - t) v_i + t v_{i+1}``.
+        """
+        v = self.coefficients if values == "coefficients" else self.arrays[values]
+        return _interpolate(np.asarray(v), *self.crossings(omega, stable))
+
+    def walk(self, i: int, distance: float, direction: int = 1):
+        """The point at ``|omega - omega_i| = distance`` walking from point i (``direction`` +1 or -1 in index).
+
+        Returns
+        -------
+        (omega, coefficients) or None
+            Interpolated; the distance halved to the one reached where omega turns back first (a fold);
+            None at the end of the branch or of its piece (the walk never goes onto another piece).
+        """
+        w, link = np.asarray(self.omega, dtype=float), self._links()
+        j, sign = i, 0.0
+        while 0 <= j + direction < len(w) and link[min(j, j + direction)]:
+            k = j + direction
+            step = w[k] - w[j]
+            if sign == 0.0:
+                sign = np.sign(step)
+            elif np.sign(step) != sign:            # omega turns back: a fold between j and k
+                half = 0.5 * abs(w[j] - w[i])
+                return self.walk(i, half, direction) if half > 0 else None
+            if abs(w[k] - w[i]) >= distance:
+                t = (w[i] + sign * distance - w[j]) / step
+                return float(w[i] + sign * distance), (1.0 - t) * self.coefficients[j] + t * self.coefficients[k]
+            j = k
+        return None
+
+    def solution_count(self, omega: float, stable: bool | None = None) -> int:
+        """How many points of the branch lie at ``omega`` (the :meth:`crossings` of the vertical line)."""
+        return int(self.crossings(omega, stable)[0].size)
 
     def jump_regions(self) -> list:
         """Omega intervals in which the branch has several solutions.

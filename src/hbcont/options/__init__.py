@@ -9,19 +9,23 @@ validated copy, ``to_dict()`` a plain view for provenance.
 =================  =====================================================
 module             options
 =================  =====================================================
-``continuation``   :class:`NewtonOptions`, :class:`SweepOptions`, :class:`ContinuationOptions`, :class:`PieceOptions`
+``continuation``   :class:`NewtonOptions`, :class:`SweepOptions`, :class:`ContinuationOptions`, :class:`PieceOptions`,
+                   :class:`FoldCurveOptions`, :class:`SwitchOptions`
 ``hb``             :class:`HBOptions`
 ``stability``      :class:`StabilityOptions`, :class:`ShootingOptions`
 ``timedomain``     :class:`SteadyStateOptions`, :class:`RampOptions`
+``postprocess``    :class:`AttractorOptions`
 =================  =====================================================
 """
 from .base import IMPLICIT, METHODS, _Options, check_integrator
 from .continuation import (ContinuationOptions, FoldCurveOptions, NewtonOptions, PieceOptions, SweepOptions,
                            SwitchOptions)
 from .hb import QUADRATURES, HBOptions
+from .postprocess import AttractorOptions
 from .stability import FD_SCHEMES, MONODROMY, ShootingOptions, StabilityOptions
 from .timedomain import RampOptions, SteadyStateOptions
 
-__all__ = ["NewtonOptions", "SweepOptions", "ContinuationOptions", "PieceOptions", "FoldCurveOptions", "SwitchOptions", "HBOptions", "StabilityOptions",
-           "ShootingOptions", "SteadyStateOptions", "RampOptions", "QUADRATURES", "MONODROMY", "FD_SCHEMES", "METHODS",
+__all__ = ["NewtonOptions", "SweepOptions", "ContinuationOptions", "PieceOptions", "FoldCurveOptions", "SwitchOptions",
+           "HBOptions", "StabilityOptions", "ShootingOptions", "SteadyStateOptions", "RampOptions", "AttractorOptions",
+           "QUADRATURES", "MONODROMY", "FD_SCHEMES", "METHODS",
            "IMPLICIT", "check_integrator", "_Options"]
