@@ -105,14 +105,45 @@ def build_system(config, *, method: str | None = None, time_samples: int | None 
     method = method or cfg.analysis["method"]
     if method not in ("hbm", "paper"):
         raise InputError("method", method, 'use "hbm" or "paper"')
-    if cfg.model == "ship":
-        if method == "paper":
-            if H != 1 or n != 1:
-                raise InputError("analysis.method", "paper", "the paper's closed form has harmonics = 1 and period = 1 "
-                                 "only")
-            return System(PaperFirstHarmonic(model), ship_observables, _ship_attrs)
-        return System(ShipHarmonicBalance(model, H, options=opts, period=n), ship_observables, _ship_attrs)
-    return System(MDOFHarmonicBalance(model, H, options=opts, period=n), mdof_observables, _mdof_attrs)
+    if cfg.model == "ship" and method == "paper":
+        if H != 1 or n != 1:
+            raise InputError("analysis.method", "paper", "the paper's closed form has harmonics = 1 and period = 1 only")
+        return System(PaperFirstHarmonic(model), ship_observables, _ship_attrs)
+    return system_of_model(model, H, period=n, options=opts)
+
+
+def system_of_model(model, harmonics: int, *, period: int = 1, options: HBOptions | None = None) -> "System":
+    """The multi-harmonic :class:`System` of a model built in code rather than from a config.
+
+    Parameters
+    ----------
+    model : ShipModel or MDOFModel
+        E.g. an :class:`~hbcont.models.mdof.MDOFModel` with any nonlinear laws of
+        :mod:`hbcont.models.nonlinear`.
+    harmonics : int
+        H, harmonics of Omega / period.
+    period : int
+        n of period-n orbits (default 1).
+    options : HBOptions, optional
+
+    Returns
+    -------
+    System
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from hbcont.models.mdof import Element, MDOFModel
+    >>> from hbcont.models.nonlinear import Polynomial
+    >>> escape = MDOFModel(M=[[1.0]], C=[[0.1]], K=[[1.0]], elements=(Element(Polynomial(((2, -1.0),)), (1.0,)),),
+    ...                    force=np.array([-0.06j]), name="escape")
+    >>> system_of_model(escape, 8, period=2).n_unknowns
+    17
+    """
+    opts = _hb_options(options, None, "auto")
+    if isinstance(model, ShipModel):
+        return System(ShipHarmonicBalance(model, harmonics, options=opts, period=period), ship_observables, _ship_attrs)
+    return System(MDOFHarmonicBalance(model, harmonics, options=opts, period=period), mdof_observables, _mdof_attrs)
 
 
 def _hb_options(options, time_samples, quadrature) -> HBOptions:
@@ -137,4 +168,4 @@ def _mdof_attrs(model) -> dict:
     return {"model": model.name, "Omega0": 1.0, "power_scale": 1.0}
 
 
-__all__ = ["build_model", "build_system", "System"]
+__all__ = ["build_model", "build_system", "system_of_model", "System"]

@@ -10,8 +10,9 @@
   (odd) harmonics.
 
 Both are switched onto by :func:`hbcont.continuation.switching.switch_branch` (the null space
-of [R_x R_Omega], both halves), and each half ends where it rejoins the branch it left or at
-the window's edge.
+of [R_x R_Omega]); both halves of a branch point are traced, one of a period doubling (the
+other is the same orbit shifted in time by the old period), and each ends where it rejoins
+the branch it left or at the window's edge.
 """
 from __future__ import annotations
 
@@ -56,8 +57,9 @@ def switch(branch: Branch, at: int, *, name: str | None = None, stability: bool 
 
     Returns
     -------
-    Branch of kind ``"continuation"``: both halves of the new branch as two pieces
-    (``piece_starts``), each starting at the bifurcation point; ``attrs["switched_from"]``
+    Branch of kind ``"continuation"``: at a branch point both halves of the new branch as two
+    pieces (``piece_starts``), each starting at the bifurcation point; at a period doubling the
+    one half (the other is the same orbit shifted in time by the old period); ``attrs["switched_from"]``
     names the branch, the index, the kind and Omega; a period-doubled branch has ``period``
     twice the old one and ``subharmonic_amplitude``.
 
@@ -78,21 +80,61 @@ def switch(branch: Branch, at: int, *, name: str | None = None, stability: bool 
     new_cfg = cfg.with_overrides(period=n * lift, harmonics=H * lift) if lift > 1 else cfg
     system = build_system(new_cfg)
     old = build_system(cfg)
-    xs = [_lift(old.from_coefficients(branch.coefficients[j]), H, lift) for j in (i - 1, i, i + 1)]
-    ws = branch.omega[[i - 1, i, i + 1]]
-    tangent = np.append(xs[2] - xs[0], ws[2] - ws[0])
+    xs = [old.from_coefficients(branch.coefficients[j]) for j in (i - 1, i, i + 1)]
     a = new_cfg.analysis
     opts = continuation_options(options, a)
-    halves = [switch_branch(system, xs[1], float(ws[1]), tangent, (a["omega_min"], a["omega_max"]), options=opts,
-                            switch_options=sw, should_stop=should_stop, sign=sign,
-                            stop_when=_rejoin_test(xs[1], H * lift, lift))[0] for sign in (1.0, -1.0)]
+    result = switch_halves(system, xs, branch.omega[[i - 1, i, i + 1]], H, lift, (a["omega_min"], a["omega_max"]),
+                           opts, sw, should_stop)
     label = name or f"{branch.name}-{'pd' if lift > 1 else 'bp'}{i}"
     validate_name(label)
-    result = join_pieces(halves)
     out = continuation_branch(system, new_cfg, result, name=label, direction="up", opts=opts, stability=stability,
                               stability_options=stability_options, should_stop=should_stop)
-    out.attrs["switched_from"] = {"branch": branch.name, "index": i, "kind": kind, "omega": float(ws[1])}
+    out.attrs["switched_from"] = {"branch": branch.name, "index": i, "kind": kind, "omega": float(branch.omega[i])}
     return check_result(out, raise_on_failure)
+
+
+def switch_halves(system, xs, omegas, H: int, lift: int, window, options: ContinuationOptions,
+                  switch_options: SwitchOptions, should_stop=None):
+    """Both halves of the branch born at the middle one of three consecutive points of a traced branch.
+
+    Parameters
+    ----------
+    system : System
+        The residual the new branch solves: the traced one's for a branch point, its doubled
+        formulation (period 2n, 2H harmonics) for a period doubling.
+    xs : three arrays
+        The traced branch's unknowns at the point before, at and after the bifurcation (H harmonics).
+    omegas : three floats
+        Their frequencies.
+    H : int
+        The traced branch's harmonic count.
+    lift : int
+        1 at a branch point, 2 at a period doubling.
+    window : (lo, hi)
+    options : ContinuationOptions
+    switch_options : SwitchOptions
+    should_stop : callable, optional
+
+    Returns
+    -------
+    ContinuationResult
+        At a branch point the two halves joined as two pieces; at a period doubling one half
+        (the other is the same orbit shifted by the old period).  Each ends where it rejoins
+        a primary branch or at the window's edge.
+    """
+    xs = [_lift(x, H, lift) for x in xs]
+    ws = np.asarray(omegas, dtype=float)
+    tangent = np.append(xs[2] - xs[0], ws[2] - ws[0])
+    halves = [switch_branch(system, xs[1], float(ws[1]), tangent, window, options=options,
+                            switch_options=switch_options, should_stop=should_stop, sign=sign,
+                            stop_when=_rejoin_test(xs[1], H * lift, lift))[0] for sign in _signs(lift)]
+    return join_pieces(halves)
+
+
+def _signs(lift: int) -> tuple:
+    """The halves to trace: both at a branch point; one at a period doubling, whose two halves are one orbit
+    shifted in time by the old period (the sign of the subharmonic harmonics flipped)."""
+    return (1.0,) if lift > 1 else (1.0, -1.0)
 
 
 def _bifurcation(branch: Branch, at) -> tuple:

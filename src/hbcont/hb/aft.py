@@ -115,11 +115,7 @@ class UniformAFT:
             When the grid does not resolve coefficients up to ``m_max`` exactly
             (N - 1 - (d - 1) H for a polynomial of degree d, N/2 otherwise).
         """
-        b = self.basis
-        top = self._exact_to if self._exact_to is not None else b.N // 2
-        if m_max > top:
-            raise ValueError(f"time_samples: N = {b.N} resolves derivative harmonics up to {top}, not {m_max}")
-        return np.fft.rfft(self.law.derivative(b.E @ x))[:m_max + 1] / b.N
+        return self.derivative_harmonics_many(np.asarray(x, dtype=float)[:, None], m_max)[0]
 
     def derivative_harmonics_many(self, X, m_max: int) -> np.ndarray:
         """:meth:`derivative_harmonics` of every column of X at once.
@@ -144,7 +140,10 @@ class UniformAFT:
         top = self._exact_to if self._exact_to is not None else b.N // 2
         if m_max > top:
             raise ValueError(f"time_samples: N = {b.N} resolves derivative harmonics up to {top}, not {m_max}")
-        return (np.fft.rfft(self.law.derivative(b.E @ X), axis=0)[:m_max + 1] / b.N).T
+        h = (np.fft.rfft(self.law.derivative(b.E @ X), axis=0)[:m_max + 1] / b.N).T
+        if h.shape[1] < m_max + 1:       # f' of a polynomial of degree d has no harmonic above (d - 1) H
+            h = np.hstack([h, np.zeros((h.shape[0], m_max + 1 - h.shape[1]), dtype=complex)])
+        return h
 
     def evaluate_columns(self, X) -> np.ndarray:
         """Force coefficients of every column of X at once.

@@ -176,3 +176,78 @@ def power_law_lambda(e: float) -> float:
     (1.0, 0.75)
     """
     return float(2.0 / np.sqrt(np.pi) * np.exp(gammaln(e / 2.0 + 1.0) - gammaln(e / 2.0 + 1.5)))
+
+
+@dataclass(frozen=True)
+class Polynomial:
+    """``f(u) = sum_k c_k u^k`` over the powers k >= 1 of ``coefficients`` (a tuple of (k, c_k) pairs).
+
+    A smooth law (the uniform AFT on (degree + 1) H + 1 samples is exact), odd or not: with an
+    even power the force has a mean and the orbits lose the half-wave symmetry, which makes
+    period doubling possible (e.g. the escape equation x'' + b x' + x - x^2 = F sin(w t),
+    ``Polynomial(((2, -1.0),))`` on a unit oscillator; Thompson 1989).
+
+    Parameters
+    ----------
+    coefficients : tuple of (int, float)
+        The powers k >= 1 and their coefficients c_k.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> law = Polynomial(((2, -1.0), (3, 0.5)))
+    >>> law.force(np.array([2.0])), law.derivative(np.array([2.0])), law.degree
+    (array([0.]), array([2.]), 3)
+    """
+
+    coefficients: tuple
+
+    smooth = True
+    exponent = None
+    bounded_slope = True
+
+    def __post_init__(self):
+        pairs = tuple((int(k), float(c)) for k, c in self.coefficients)
+        if not pairs or any(k < 1 or not np.isfinite(c) for k, c in pairs):
+            raise InputError("coefficients", self.coefficients, "use (power >= 1, finite coefficient) pairs")
+        object.__setattr__(self, "coefficients", pairs)
+
+    @property
+    def coefficient(self) -> float:
+        """The coefficient of the highest power."""
+        return max(self.coefficients)[1]
+
+    @property
+    def degree(self) -> int:
+        """The highest power."""
+        return max(k for k, _ in self.coefficients)
+
+    def force(self, u):
+        """f(u) = sum c_k u^k.
+
+        Parameters
+        ----------
+        u : array_like
+            The element coordinate.
+
+        Returns
+        -------
+        ndarray
+        """
+        u = np.asarray(u, dtype=float)
+        return sum(c * u ** k for k, c in self.coefficients)
+
+    def derivative(self, u):
+        """f'(u) = sum k c_k u^(k-1).
+
+        Parameters
+        ----------
+        u : array_like
+            The element coordinate.
+
+        Returns
+        -------
+        ndarray
+        """
+        u = np.asarray(u, dtype=float)
+        return sum(k * c * u ** (k - 1) for k, c in self.coefficients)

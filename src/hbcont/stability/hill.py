@@ -32,7 +32,7 @@ from functools import lru_cache
 import numpy as np
 
 from ..hb.variational import PeriodicLinearSystem
-from .hill_sorting import _centring, _has_shifted_pair, _pick_distinct, _shifted_pairs
+from .hill_sorting import _centring, _has_shifted_pair, _pick_distinct, _shifted_pairs, multipliers_of
 
 #: odd harmonics below this fraction of the largest coefficient count as zero (half-wave symmetry)
 SYMMETRY_TOL = 1e-12
@@ -390,7 +390,7 @@ def floquet_multipliers(psys: PeriodicLinearSystem, H: int, sorting: str = "imag
     >>> bool(np.max(np.abs(np.sort_complex(mu) - np.sort_complex(monodromy_multipliers(psys)))) < 1e-4)
     True
     """
-    return np.exp(floquet_exponents(psys, H, sorting) * psys.period)
+    return multipliers_of(floquet_exponents(psys, H, sorting), psys.Omega)
 
 
 def _to_complex_vectors(V, n, H):

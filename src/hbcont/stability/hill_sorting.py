@@ -31,16 +31,15 @@ def _centring(V, n, H):
 
 
 def _has_shifted_pair(lam, Omega, tol=SAME_TOL):
-    """True when two picked exponents differ by a multiple of i Omega (possible copies).
+    """True when two picked exponents differ by a nonzero multiple of i Omega (possible copies).
 
-    Truncated copies differ by the truncation error, so the tolerance is loose
-    (``SAME_TOL``); a hit triggers the eigenvector test of :func:`_is_copy`.
+    The shift of a pair is rounded from the *difference* of their imaginary parts: a real
+    negative multiplier has the exponents sigma +- i Omega / 2, one shift apart, which rounding
+    each to its own nearest multiple would call unshifted.  Truncated copies differ by the
+    truncation error, so the tolerance is loose (``SAME_TOL``); a hit triggers the eigenvector
+    test of :func:`_is_copy`.
     """
-    k = np.rint(lam.imag / Omega)
-    r = lam - 1j * Omega * k
-    d = np.abs(r[:, None] - r[None, :])
-    d[k[:, None] == k[None, :]] = np.inf  # equal shifts: repeated exponents (e.g. heave and pitch), not copies
-    return bool(np.any(d <= tol * (np.abs(r)[:, None] + Omega)))
+    return bool(_shifted_pairs(np.asarray(lam)[None, :], np.array([Omega], dtype=float), tol)[0])
 
 
 def _is_copy(lam, Vb, i, p, Omega):
@@ -86,9 +85,53 @@ def _pick_distinct(lam, V, n, H, Omega, score):
 
 def _shifted_pairs(lam, Omega, tol=SAME_TOL):
     """:func:`_has_shifted_pair` for each row of a (P, n) stack of picked exponents."""
-    Om = Omega[:, None]
-    k = np.rint(lam.imag / Om)
-    r = lam - 1j * Om * k
-    d = np.abs(r[:, :, None] - r[:, None, :])
-    d[k[:, :, None] == k[:, None, :]] = np.inf
-    return np.any(d <= tol * (np.abs(r)[:, :, None] + Om[:, :, None]), axis=(1, 2))
+    Om = np.asarray(Omega, dtype=float)[:, None, None]
+    k = np.rint((lam.imag[:, :, None] - lam.imag[:, None, :]) / Om)       # shift from exponent j to i
+    d = np.abs(lam[:, :, None] - 1j * Om * k - lam[:, None, :])
+    d[k == 0] = np.inf  # equal shifts: repeated exponents (e.g. heave and pitch), not copies
+    size = np.abs(lam)
+    return np.any(d <= tol * (np.maximum(size[:, :, None], size[:, None, :]) + Om), axis=(1, 2))
+
+
+def multipliers_of(ex, Omega):
+    """Floquet multipliers ``mu = exp(lambda T)`` of one pick of exponents, real where they must be.
+
+    The multipliers of a real system are real or come in conjugate pairs.  A picked exponent
+    whose conjugate is (up to a shift by i k Omega) nearest to *itself* rather than to another
+    pick has no partner: its multiplier is real, ``Im lambda`` a multiple of Omega / 2 (0 for a
+    positive multiplier, Omega / 2 for a negative one, the period-doubling case).  Hill's
+    truncated spectrum leaves such an exponent a truncation error off the line, which would give
+    the multiplier an imaginary part of that relative size; the multiplier is taken real here.
+
+    Parameters
+    ----------
+    ex : (n,) complex array
+        The picked exponents lambda [1 / time unit].
+    Omega : float
+        The orbit's fundamental frequency (T = 2 pi / Omega).
+
+    Returns
+    -------
+    (n,) complex array
+        The multipliers, in the order of ``ex``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> mu = multipliers_of(np.array([-0.1 + 0.5j + 1e-9j, -0.3 + 0.5j]), 1.0)   # two negative multipliers
+    >>> bool(np.all(mu.imag == 0.0)), np.round(mu.real, 6)
+    (True, array([-0.533488, -0.151836]))
+    """
+    ex = np.asarray(ex, dtype=complex)
+    T = 2.0 * np.pi / Omega
+    mu = np.exp(ex * T)
+    if ex.size == 0:
+        return mu
+    conj = ex.conj()
+    k = np.rint((conj[:, None].imag - ex[None, :].imag) / Omega)
+    d = np.abs(conj[:, None] - 1j * k * Omega - ex[None, :])          # [i, j]: conj(lambda_i) to the class of j
+    alone = np.argmin(d, axis=1) == np.arange(ex.size)
+    half = np.rint(2.0 * ex.imag / Omega)
+    sign = np.where(half % 2 == 0, 1.0, -1.0)
+    mu[alone] = sign[alone] * np.exp(ex.real[alone] * T)
+    return mu

@@ -14,6 +14,7 @@ import numpy as np
 from ..errors import InputError
 from ..options import StabilityOptions
 from .hill import floquet_exponents_batch, floquet_multipliers
+from .hill_sorting import multipliers_of
 from .monodromy import fastest_frequency, mean_matrix, monodromy_multipliers
 
 
@@ -145,7 +146,7 @@ def points_multipliers(system, xs, lams, options: StabilityOptions, should_stop=
                 return None
             exps = floquet_exponents_batch([ps for _, ps in part], Hs, options.sorting)
             for (i, ps), ex in zip(part, exps):
-                out[i] = np.exp(ex * ps.period)
+                out[i] = multipliers_of(ex, ps.Omega)
     return out
 
 
