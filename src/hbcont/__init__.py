@@ -12,7 +12,8 @@ h5py when called.
 """
 from ._version import __version__  # noqa: E402
 
-from .branch import Branch, Table  # noqa: E402
+from .branch import Branch  # noqa: E402
+from .table import Table  # noqa: E402
 from .config import Config, load_config  # noqa: E402
 from .errors import ConvergenceError, InputError, Termination  # noqa: E402
 from .problem import System, build_model, build_system  # noqa: E402

@@ -1,8 +1,6 @@
-"""Result objects: a solution branch and its tables of special points.
+"""What every analysis returns (sweep, continuation, ramp, fold curve): a :class:`Branch` and its special points.
 
-A :class:`Branch` is what every analysis returns (sweep, continuation,
-time-domain ramp, fold curve) and what :mod:`hbcont.io` stores.  Its array
-names are the HDF5 dataset names of ``docs/hdf5.md`` (design.md section 4.3).
+Its special points are :mod:`hbcont.table` tables; its array names are the HDF5 dataset names of ``docs/hdf5.md``.
 """
 from __future__ import annotations
 
@@ -11,6 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import FileFormatError, Termination
+from .table import Table, _bif_empty, _cat, _cusps_empty, _folds_empty, _jumps_empty, _rows_between
 
 #: per-point arrays of a branch, in storage order (all optional but omega/coefficients)
 POINT_ARRAYS = ("amplitude", "peak", "E_k", "P_in", "P_a", "P_fluid", "balance",
@@ -18,7 +17,20 @@ POINT_ARRAYS = ("amplitude", "peak", "E_k", "P_in", "P_a", "P_fluid", "balance",
 
 
 def validate_name(name) -> str:
-    """A branch name must be a non-empty string without '/' not starting with '.' (an HDF5 group name)."""
+    """A branch name must be a non-empty string without '/' not starting with '.' (an HDF5 group name).
+
+    Parameters
+    ----------
+    name : object
+
+    Returns
+    -------
+    str
+
+    Raises
+    ------
+    InputError
+    """
     from .errors import InputError
 
     if not isinstance(name, str) or not name or "/" in name or name.startswith("."):
@@ -26,77 +38,10 @@ def validate_name(name) -> str:
     return name
 
 
-class Table:
-    """Columns of equal length with attribute access (``folds.omega``)."""
-
-    def __init__(self, **columns):
-        lengths = {len(np.atleast_1d(v)) for v in columns.values()}
-        if len(lengths) > 1:
-            raise ValueError(f"table columns differ in length: { {k: len(v) for k, v in columns.items()} }")
-        self._columns = {k: np.atleast_1d(np.asarray(v)) for k, v in columns.items()}
-
-    @classmethod
-    def empty(cls, *names, dtypes=None):
-        dtypes = dtypes or {}
-        return cls(**{n: np.zeros(0, dtype=dtypes.get(n, float)) for n in names})
-
-    def __getattr__(self, name):
-        cols = self.__dict__.get("_columns", {})
-        if name in cols:
-            return cols[name]
-        raise AttributeError(name)
-
-    def __len__(self):
-        return len(next(iter(self._columns.values()))) if self._columns else 0
-
-    @property
-    def columns(self) -> dict:
-        return dict(self._columns)
-
-    def rows(self):
-        """Rows as dicts of Python scalars."""
-        names = list(self._columns)
-        for i in range(len(self)):
-            yield {n: self._columns[n][i].item() if hasattr(self._columns[n][i], "item")
-                   else self._columns[n][i] for n in names}
-
-    def __repr__(self):
-        return f"Table({', '.join(self._columns)}; {len(self)} rows)"
-
-
-def _folds_empty():
-    return Table.empty("omega", "amplitude", "index", "precision", "status", dtypes={"index": int, "status": object})
-
-
-def _bif_empty():
-    return Table.empty("omega", "amplitude", "index", "kind", "status", "precision",
-                       dtypes={"index": int, "kind": object, "status": object})
-
-
-def _cusps_empty():
-    return Table.empty("param_value", "omega", "amplitude", "index", "precision", "status",
-                       dtypes={"index": int, "status": object})
-
-
-def _rows_between(table: Table, lo: int, hi: int) -> Table:
-    """The rows of a special-point table with lo <= index < hi, indices shifted by -lo."""
-    cols = table.columns
-    if "index" not in cols:
-        return table
-    idx = np.asarray(cols["index"], dtype=int)
-    keep = (idx >= lo) & (idx < hi)
-    return Table(**{c: (v[keep] - lo if c == "index" else v[keep]) for c, v in cols.items()})
-
-
 def _interpolate(v: np.ndarray, idx: np.ndarray, frac: np.ndarray) -> np.ndarray:
     """``(1 - t) v[i] + t v[i + 1]`` per row (``v[i]`` itself where t = 0)."""
     t = frac.reshape((-1,) + (1,) * (v.ndim - 1))
     return (1.0 - t) * v[idx] + t * v[np.minimum(idx + 1, len(v) - 1)]
-
-
-def _jumps_empty():
-    return Table.empty("omega_before", "omega_after", "amplitude_before", "amplitude_after",
-                       "index", "cause", dtypes={"index": int, "cause": object})
 
 
 @dataclass
@@ -110,19 +55,20 @@ class Branch:
     omega : (n,) array
         Nondimensional frequency Omega of each point.
     coefficients : (n, m) array
-        Real harmonic coefficients of the unknowns, ``[a0, a1, b1, ..., aH, bH]``
-        per unknown coordinate (``u = a0 + sum a_k cos k Omega T + b_k sin k Omega T``).
+        Real coefficients ``[a0, a1, b1, ..., aH, bH]`` of ``1, cos, sin k Omega T`` per analysed coordinate.
     arrays : dict
         Per-point arrays named as in :data:`POINT_ARRAYS`; also attributes.
-    folds, bifurcations, jumps : Table
-        Special points (``jumps`` for naive sweeps).
+    folds, bifurcations, jumps, cusps : Table
+        Special points (``jumps`` of naive sweeps, ``cusps`` of fold curves); ``index`` is the row of the point.
     attrs : dict
-        Scalars: harmonics, p, q, Omega0, power_scale, message, counters and
-        the options used.
+        Scalars: harmonics, p, q, Omega0, power_scale, message, counters and the options used.
     termination : Termination or None
-        Why the computation stopped (None for a branch of unknown origin).  A
-        ``"termination"`` entry passed in ``attrs`` (as the HDF5 reader and older
-        callers do) is moved here.
+        Why the computation stopped (None: unknown); an ``attrs["termination"]`` (the HDF5 reader's) is moved here.
+
+    Raises
+    ------
+    FileFormatError
+        When the termination is not a :class:`Termination` value.
     """
 
     name: str
@@ -160,14 +106,27 @@ class Branch:
     def __len__(self):
         return int(np.size(self.omega))
 
-    # ------------------------------------------------------------ building and slicing
     @classmethod
     def from_solutions(cls, system, lam, xs, *, name: str, kind: str, attrs: dict | None = None,
                        termination: Termination | None = None, **tables) -> "Branch":
         """A branch of the solutions ``xs`` at parameters ``lam`` of a system (:class:`hbcont._typing.System`).
 
-        The per-point arrays come from ``system.observables_batch``, the coefficients from
-        ``system.coefficients``, the attributes from ``system.attrs()`` updated by ``attrs``.
+        Parameters
+        ----------
+        system : System
+            Its ``observables_batch``, ``coefficients`` and ``attrs()`` (updated by ``attrs``) give the branch.
+        lam : (n,) array_like
+            Frequency Omega of each point.
+        xs : (n, n_unknowns) array_like
+        name, kind : str
+        attrs : dict, optional
+        termination : Termination, optional
+        **tables : Table
+            ``folds``, ``bifurcations``, ``jumps``, ``cusps`` (default empty).
+
+        Returns
+        -------
+        Branch
         """
         lam = np.asarray(lam, dtype=float)
         arrays = system.observables_batch(lam, np.asarray(xs).reshape(len(lam), system.n_unknowns))
@@ -181,29 +140,34 @@ class Branch:
     def concatenate(self, other: "Branch") -> "Branch":
         """This branch followed by ``other`` without its first point (which repeats this branch's last).
 
-        Arrays present in both are joined, the special-point tables appended (indices of
-        ``other`` shifted), attributes and termination taken from ``other``, jumps from this one.
+        Arrays present in both are joined (the others dropped), folds and bifurcations appended (indices of
+        ``other`` shifted), attributes and termination taken from ``other``, jumps from this one, no cusps.
+
+        Parameters
+        ----------
+        other : Branch
+
+        Returns
+        -------
+        Branch
         """
         n = len(self)
         arrays = {k: np.concatenate([v, other.arrays[k][1:]]) for k, v in self.arrays.items() if k in other.arrays}
-
-        def cat(t1, t2, shift):
-            cols = {}
-            for c, v in t1.columns.items():
-                w = t2.columns.get(c, np.zeros(0, v.dtype))
-                cols[c] = np.concatenate([v, w + shift if c == "index" else w])
-            return Table(**cols)
-
         attrs = dict(other.attrs)
         attrs["counters"] = dict(other.attrs.get("counters", {}))
         return Branch(name=self.name, kind=self.kind, omega=np.concatenate([self.omega, other.omega[1:]]),
                       coefficients=np.concatenate([self.coefficients, other.coefficients[1:]]), arrays=arrays,
-                      folds=cat(self.folds, other.folds, n - 1),
-                      bifurcations=cat(self.bifurcations, other.bifurcations, n - 1),
+                      folds=_cat(self.folds, other.folds, n - 1),
+                      bifurcations=_cat(self.bifurcations, other.bifurcations, n - 1),
                       jumps=self.jumps, attrs=attrs, termination=other.termination)
 
     def without_stability(self) -> "Branch":
-        """The branch minus its stability data and the inserted bifurcation points (folds are kept)."""
+        """The branch minus its stability data and the inserted bifurcation points (folds are kept).
+
+        Returns
+        -------
+        Branch
+        """
         keep = np.ones(len(self), dtype=bool)
         for row in self.bifurcations.rows():
             if row["kind"] != "fold":
@@ -219,6 +183,7 @@ class Branch:
 
     @property
     def message(self) -> str:
+        """``attrs["message"]``: what happened during the computation ("" when unset)."""
         return self.attrs.get("message", "")
 
     @property
@@ -227,7 +192,12 @@ class Branch:
         return self.termination is not None and self.termination.success
 
     def piece_starts(self) -> list:
-        """Indices where the branch's disconnected pieces start ([0] for one connected curve)."""
+        """Indices where the branch's disconnected pieces start ([0] for one connected curve).
+
+        Returns
+        -------
+        list of int
+        """
         return list(self.attrs.get("counters", {}).get("piece_starts", [0])) if isinstance(
             self.attrs.get("counters"), dict) else [0]
 
@@ -286,6 +256,12 @@ class Branch:
     def at(self, omega: float, stable: bool | None = None, values: str = "coefficients") -> np.ndarray:
         """``values`` (``"coefficients"`` or a per-point array) at every :meth:`crossings` of ``omega``.
 
+        Parameters
+        ----------
+        omega : float
+        stable : bool, optional
+        values : str
+
         Returns
         -------
         (m, ...) array
@@ -297,11 +273,15 @@ class Branch:
     def walk(self, i: int, distance: float, direction: int = 1):
         """The point at ``|omega - omega_i| = distance`` walking from point i (``direction`` +1 or -1 in index).
 
+        Parameters
+        ----------
+        i, direction : int
+        distance : float
+
         Returns
         -------
         (omega, coefficients) or None
-            Interpolated; the distance halved to the one reached where omega turns back first (a fold);
-            None at the end of the branch or of its piece (the walk never goes onto another piece).
+            Interpolated; at a fold first, half the distance reached there; None at the end of the branch or piece.
         """
         w, link = np.asarray(self.omega, dtype=float), self._links()
         j, sign = i, 0.0
@@ -320,16 +300,27 @@ class Branch:
         return None
 
     def solution_count(self, omega: float, stable: bool | None = None) -> int:
-        """How many points of the branch lie at ``omega`` (the :meth:`crossings` of the vertical line)."""
+        """How many points of the branch lie at ``omega`` (the :meth:`crossings` of the vertical line).
+
+        Parameters
+        ----------
+        omega : float
+        stable : bool, optional
+
+        Returns
+        -------
+        int
+        """
         return int(self.crossings(omega, stable)[0].size)
 
     def jump_regions(self) -> list:
-        """Omega intervals in which the branch has several solutions.
+        """Omega intervals in which the branch has several solutions (bounded by folds and the branch's ends).
 
-        Bounded by the located folds (and the ends of the branch, when a fold
-        lies outside the window): between consecutive fold frequencies the
-        solution count is constant; intervals with a count above one are
-        merged when adjacent.
+        Between consecutive fold frequencies the count is constant; adjacent intervals of several are merged.
+
+        Returns
+        -------
+        list of (float, float)
         """
         if len(self.folds) < 1 or len(self) < 2:
             return []
@@ -352,8 +343,12 @@ class Branch:
     def segments(self) -> list:
         """Stable/unstable segments: dicts with start, end (indices), omega_start, omega_end, stable, points.
 
-        A segment ends at the point where the label changes (a fold or
-        bifurcation point belongs to both neighbours).  Empty without stability.
+        A segment ends at the point where the label changes (a fold or bifurcation point belongs to both
+        neighbours); a piece start begins a new one.  Empty without stability.
+
+        Returns
+        -------
+        list of dict
         """
         if self.stable is None or not len(self):
             return []
@@ -374,7 +369,12 @@ class Branch:
         return out
 
     def summary(self) -> dict:
-        """Plain-data description used by ``hbcont info`` and the CLI summary."""
+        """Plain-data (JSON-ready) description used by ``hbcont info`` and the CLI summary.
+
+        Returns
+        -------
+        dict
+        """
         out = {"name": self.name, "kind": self.kind, "points": len(self),
                "omega_range": [float(np.min(self.omega)), float(np.max(self.omega))] if len(self) else None}
         out.update({k: v for k, v in self.attrs.items() if k in ("harmonics", "p", "q")})

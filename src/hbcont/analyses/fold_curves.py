@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..branch import Branch, Table
+from ..branch import Branch
 from ..checks import check, real
 from ..config import load_config
 from ..continuation.fold_curve import FoldCurveSystem
@@ -12,6 +12,7 @@ from ..errors import InputError, Termination
 from ..options import ContinuationOptions, FoldCurveOptions, NewtonOptions
 from ..problem import build_system
 from ..solvers.newton import newton
+from ..table import Table
 from ._common import check_option_types, check_result
 from .trace import trace
 

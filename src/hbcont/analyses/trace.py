@@ -3,13 +3,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..branch import Branch, Table, validate_name
+from ..branch import Branch, validate_name
 from ..config import load_config
 from ..continuation.pieces import trace_window
 from ..errors import Termination
 from ..options import ContinuationOptions, PieceOptions, StabilityOptions
 from ..problem import build_system
 from ..stability.branch import attach_stability, stability_of_points
+from ..table import Table
 from ._common import check_option_types, check_result, choice, continuation_options
 
 

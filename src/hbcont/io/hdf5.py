@@ -18,8 +18,9 @@ import h5py
 import numpy as np
 
 from .._version import __version__
-from ..branch import POINT_ARRAYS, Branch, Table, validate_name
+from ..branch import POINT_ARRAYS, Branch, validate_name
 from ..errors import FileFormatError, InputError
+from ..table import Table
 
 SCHEMA_VERSION = 1
 _TABLES = ("folds", "bifurcations", "jumps", "cusps")

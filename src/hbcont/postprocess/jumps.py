@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..branch import Table
+from ..table import Table
 
 
 def jump_table(jumps, branch_amp) -> Table:

@@ -21,9 +21,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..branch import Branch, Table
+from ..branch import Branch
 from ..errors import Termination
 from ..options import ContinuationOptions, StabilityOptions
+from ..table import Table
 from .classify import change_kind, n_unstable
 from .locate import locate_on_chord
 from .multipliers import point_multipliers, points_multipliers

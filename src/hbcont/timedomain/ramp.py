@@ -49,10 +49,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..branch import Branch, Table
+from ..branch import Branch
 from ..checks import check
 from ..errors import InputError, RampStatus
 from ..options import RampOptions
+from ..table import Table
 from .equations import as_ode, fourier_coefficients
 from .integrate import integrate, ivp_settings
 from .ramp_jumps import detect_jumps

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..branch import Table
+from ..table import Table
 
 
 def detect_jumps(omega, amplitude, *, slope: float = 20.0, contrast: float = 10.0, min_change: float = 0.3,
