@@ -50,6 +50,11 @@ def orbit_distance(ends, orbit, scale: float | None = None) -> np.ndarray:
     Returns
     -------
     (K,) array
+
+    Raises
+    ------
+    InputError
+        When the states' size differs from the orbit's, or the scale is not positive.
     """
     ends, orbit, scale = _states(ends, orbit, scale)
     return np.max(np.abs(ends - orbit), axis=1) / scale
@@ -88,6 +93,11 @@ def classify_attractor(ends, orbit, scale: float | None = None, last: int = 100,
         the last states to the orbit), ``left`` (whether any state went farther than
         ``orbit_tol``), and ``mismatch`` (period-m), ``mismatch_before`` (approaching) or
         ``spread`` (neither).
+
+    Raises
+    ------
+    InputError
+        As :func:`orbit_distance`, and when ``last`` is below 2.
 
     Examples
     --------
@@ -140,6 +150,11 @@ def growth_rate(ends, orbit, scale: float | None = None, options: AttractorOptio
     -------
     float
         nan when the linear phase holds fewer than ``options.growth_min`` periods.
+
+    Raises
+    ------
+    InputError
+        As :func:`orbit_distance`.
     """
     dist = orbit_distance(ends, orbit, scale)
     cap = options.growth_cap
@@ -168,6 +183,11 @@ def amplitude_spectrum(samples, dt: float, omega: float) -> tuple:
     freq, spectrum : (N // 2 + 1,) arrays
         ``freq`` in units of omega (1 = the forcing frequency), ``spectrum`` =
         ``|rfft((u - mean u) hann)| / N``.
+
+    Raises
+    ------
+    InputError
+        When ``samples`` is not 1-D or has fewer than 2 samples.
     """
     u = np.asarray(samples, dtype=float)
     if u.ndim != 1 or u.size < 2:
@@ -181,6 +201,21 @@ def spectrum_peaks(freq, spec, count: int = 6) -> list:
     """The ``count`` largest local maxima of a spectrum as ``(frequency, amplitude)``, by frequency.
 
     A local maximum is an interior sample above its left neighbour and not below its right one.
+
+    Parameters
+    ----------
+    freq : (N,) array
+        Frequencies of the samples (from :func:`amplitude_spectrum`: in units of the forcing frequency).
+    spec : (N,) array
+        The spectrum at ``freq``.
+    count : int
+        How many maxima are kept at most: the largest (default 6).
+
+    Returns
+    -------
+    list of (float, float)
+        ``(frequency, amplitude)`` of each kept maximum, in sample order (increasing frequency for a
+        spectrum of :func:`amplitude_spectrum`); fewer when the spectrum has fewer local maxima.
     """
     freq = np.asarray(freq, dtype=float)
     spec = np.asarray(spec, dtype=float)
