@@ -25,7 +25,23 @@ TINY = np.finfo(float).tiny
 
 def continue_explained(system, x0, lam0, lam1, opts: ContinuationOptions, should_stop) -> ContinuationResult:
     """:func:`continue_branch` in Omega; a collapsed step size is explained where the system can
-    (``system.stall_note``: e.g. a force law grazing zero)."""
+    (``system.stall_note``: e.g. a force law grazing zero).
+
+    Parameters
+    ----------
+    system : StartingResidual
+    x0 : (n,) array
+        Start point, corrected at fixed ``lam0``.
+    lam0, lam1 : float
+        Start frequency Omega and the end aimed at.
+    opts : ContinuationOptions
+    should_stop : callable or None
+        ``should_stop() -> bool``, polled before every step.
+
+    Returns
+    -------
+    ContinuationResult
+    """
     result = continue_branch(system, x0, lam0, lam1, options=opts, should_stop=should_stop, lam_name="Omega")
     if result.termination in (Termination.DS_BELOW_MIN, Termination.MAX_STEPS) and len(result.lam):
         note = system.stall_note(result.x[-1], result.lam[-1])
@@ -35,7 +51,22 @@ def continue_explained(system, x0, lam0, lam1, opts: ContinuationOptions, should
 
 
 def start_and_continue(system, lam0, lam1, opts: ContinuationOptions, should_stop) -> ContinuationResult:
-    """Continue from the first candidate start at lam0 that converges (the linear response first)."""
+    """Continue from the first candidate start at lam0 that converges (the linear response first).
+
+    Parameters
+    ----------
+    system : StartingResidual
+    lam0, lam1 : float
+        Start frequency Omega and the end aimed at.
+    opts : ContinuationOptions
+    should_stop : callable or None
+
+    Returns
+    -------
+    ContinuationResult or None
+        The first run that did not end with ``START_FAILED``, else the last one (``START_FAILED``);
+        None when the system proposes no start.
+    """
     result = None
     for x0 in system.candidate_starts(lam0):
         result = continue_explained(system, x0, lam0, lam1, opts, should_stop)
@@ -45,7 +76,30 @@ def start_and_continue(system, lam0, lam1, opts: ContinuationOptions, should_sto
 
 
 def add_other_pieces(system, first, lam0, lam1, opts, should_stop, options: PieceOptions = PieceOptions()):
-    """Trace the solutions at the window ends that the first piece does not contain."""
+    """Trace the solutions at the window ends that the first piece does not contain.
+
+    At ``lam1``, then at ``lam0``, every candidate start is corrected by Newton at that frequency;
+    a converged solution that is not a stored point of a piece (:func:`has_point`) is continued
+    towards the other end and kept as a piece when the run has more than one point.
+
+    Parameters
+    ----------
+    system : StartingResidual
+    first : ContinuationResult
+        The piece traced from ``lam0``.
+    lam0, lam1 : float
+        The window ends (frequency Omega), as given to :func:`trace_window`.
+    opts : ContinuationOptions
+    should_stop : callable or None
+        ``should_stop() -> bool``, polled before every start and step.
+    options : PieceOptions
+        ``max_pieces`` (pieces in all, ``first`` included), ``point_rtol``, ``lam_rtol``.
+
+    Returns
+    -------
+    ContinuationResult
+        ``first`` itself when no piece was added, else :func:`join_pieces` of all (``first`` first).
+    """
     pieces = [first]
     for edge, other in ((lam1, lam0), (lam0, lam1)):
         for x0 in system.candidate_starts(edge):
@@ -103,12 +157,34 @@ def is_closed(runs) -> bool:
 
     True when there are two runs and both ended with ``LEFT_WINDOW`` (each came back to the start
     frequency instead of reaching an end of the window).
+
+    Parameters
+    ----------
+    runs : list of (str, ContinuationResult)
+
+    Returns
+    -------
+    bool
     """
     return len(runs) == 2 and all(r.termination is Termination.LEFT_WINDOW for _, r in runs)
 
 
 def crossing_states(result: ContinuationResult, lam) -> list:
-    """Interpolated branch states where the branch crosses ``lam`` (never across pieces)."""
+    """Interpolated branch states where the branch crosses ``lam`` (never across pieces).
+
+    Parameters
+    ----------
+    result : ContinuationResult
+        Its ``counters["piece_starts"]`` (if any) mark where the pieces start.
+    lam : float
+        The frequency Omega.
+
+    Returns
+    -------
+    list of (n,) arrays
+        Linear between consecutive points on either side of ``lam`` (or on it), in point order; a
+        point exactly at ``lam`` comes once for each segment it ends.
+    """
     starts = set(result.counters.get("piece_starts", [0])[1:])
     d = result.lam - lam
     out = []
@@ -121,7 +197,20 @@ def crossing_states(result: ContinuationResult, lam) -> list:
 
 
 def distinct_solutions(system, lam, options: PieceOptions = PieceOptions()) -> list:
-    """Every distinct solution at ``lam`` reached by Newton from the system's candidate starts."""
+    """Every distinct solution at ``lam`` reached by Newton from the system's candidate starts.
+
+    Parameters
+    ----------
+    system : StartingResidual
+    lam : float
+        The frequency Omega (fixed during Newton).
+    options : PieceOptions
+        ``same_rtol``: a solution closer than this (relative to its size) to an earlier one is the same.
+
+    Returns
+    -------
+    list of (n,) arrays
+    """
     sols = []
     for x0 in system.candidate_starts(lam):
         r = newton(lambda z: system.linearize(z, lam, False)[:2], x0, NewtonOptions(),
@@ -138,6 +227,24 @@ def add_isolas(system, result, lam0, lam1, opts, should_stop, options: PieceOpti
     At ``options.isola_frequencies`` frequencies spread over the window, the solutions
     reachable from the fresh starts are counted and compared with the branch's crossings;
     every solution the branch misses starts a new piece, followed until it closes.
+
+    Parameters
+    ----------
+    system : StartingResidual
+    result : ContinuationResult
+        The curve traced so far (it may already hold several pieces).
+    lam0, lam1 : float
+        The window ends (frequency Omega), either order.
+    opts : ContinuationOptions
+    should_stop : callable or None
+        ``should_stop() -> bool``, polled at every frequency and step.
+    options : PieceOptions
+        ``isola_frequencies``, ``max_isolas``, ``same_rtol``, ``on_piece_rtol``, ``min_isola_points``.
+
+    Returns
+    -------
+    ContinuationResult
+        ``result`` itself when no isola was found, else all pieces joined (:func:`join_pieces`).
     """
     lo, hi = min(lam0, lam1), max(lam0, lam1)
     pieces = [result]
@@ -164,7 +271,18 @@ def add_isolas(system, result, lam0, lam1, opts, should_stop, options: PieceOpti
 
 
 def flatten_pieces(pieces) -> list:
-    """Split already-joined results back into their pieces (for a new join)."""
+    """Split already-joined results back into their pieces (for a new join).
+
+    Parameters
+    ----------
+    pieces : list of ContinuationResult
+
+    Returns
+    -------
+    list of ContinuationResult
+        Unjoined results as they are; a joined one split at its ``piece_starts`` (fold indices from each piece's
+        start), each piece with the joined termination, message and counters (without ``piece_starts``).
+    """
     out = []
     for p in pieces:
         starts = p.counters.get("piece_starts", [0])
@@ -180,7 +298,21 @@ def flatten_pieces(pieces) -> list:
 
 
 def has_point(piece, x, lam, options: PieceOptions = PieceOptions()) -> bool:
-    """Is (x, lam) one of the stored points of ``piece``?"""
+    """Is (x, lam) one of the stored points of ``piece``?
+
+    Parameters
+    ----------
+    piece : ContinuationResult
+    x : (n,) array
+    lam : float
+    options : PieceOptions
+        A point matches when its parameter is within ``lam_rtol`` (relative to max(1, |lam|)) and
+        its state within ``point_rtol`` (relative to |x|, 2-norms).
+
+    Returns
+    -------
+    bool
+    """
     at = np.nonzero(np.abs(piece.lam - lam) <= options.lam_rtol * max(1.0, abs(lam)))[0]
     scale = max(np.linalg.norm(x), TINY)
     return any(np.linalg.norm(piece.x[i] - x) <= options.point_rtol * scale for i in at)
@@ -191,6 +323,16 @@ def join_pieces(pieces) -> ContinuationResult:
 
     The termination is the first failing piece's, else ``REACHED_END`` if any piece reached
     the end of the window, else the first piece's.
+
+    Parameters
+    ----------
+    pieces : list of ContinuationResult
+
+    Returns
+    -------
+    ContinuationResult
+        Points and tangents concatenated, fold indices shifted, numeric counters summed (``last_ds``
+        the last piece's), the message ``"<k> pieces; piece 1: ...; piece 2: ..."``.
     """
     starts, folds, lams, xs, ts, msgs = [], [], [], [], [], []
     counters = {}
@@ -224,6 +366,25 @@ def trace_window(system, lam0, lam1, opts: ContinuationOptions, should_stop, *, 
     solutions at both window ends that it misses, each traced into the window (also
     when the first piece stalled inside the window: the rest is traced from the other
     end); then (``isolas``) the isolated branches (:func:`add_isolas`).
+
+    Parameters
+    ----------
+    system : StartingResidual
+    lam0, lam1 : float
+        Start and far end of the window in frequency Omega.
+    opts : ContinuationOptions
+    should_stop : callable or None
+        ``should_stop() -> bool``, polled before every step.
+    pieces : bool
+        Add the pieces at the window ends (default True).
+    isolas : bool
+        Search for isolas (default False; only when the curve so far ended successfully).
+    piece_options : PieceOptions
+
+    Returns
+    -------
+    ContinuationResult
+        With ``counters["piece_starts"]`` when pieces were joined.
     """
     result = start_and_continue(system, lam0, lam1, opts, should_stop)
     if pieces and (result.termination in (Termination.LEFT_WINDOW, Termination.REACHED_END)
