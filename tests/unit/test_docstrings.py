@@ -32,7 +32,7 @@ import pytest
 SRC = Path(__file__).resolve().parents[2] / "src" / "hbcont"
 
 #: modules (relative to src/hbcont) whose docstrings are pending: owned by another developer right now
-PENDING = ["branch.py", "continuation/pieces.py"]
+PENDING = []
 
 _SECTION = r"^{}\n-{{3,}}[ \t]*$"
 _PROPERTY_DECORATORS = ("property", "cached_property", "functools.cached_property")
