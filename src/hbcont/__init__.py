@@ -16,6 +16,7 @@ from .branch import Branch  # noqa: E402
 from .table import Table  # noqa: E402
 from .config import Config, load_config  # noqa: E402
 from .errors import ConvergenceError, InputError, Termination  # noqa: E402
+from .progress import Progress  # noqa: E402
 from .problem import System, build_model, build_system  # noqa: E402
 from .analyses.compare import compare  # noqa: E402
 from .analyses.fold_curves import fold_curves  # noqa: E402
@@ -106,7 +107,8 @@ def load(path, name=None):
     return _load(path, name)
 
 
-def study(source, *, executor=None, workers=None, should_stop=None, resume=None, on_case=None):
+def study(source, *, executor=None, client=None, workers=None, should_stop=None, resume=None, on_case=None,
+          progress=None):
     """Run a parameter study (a grid of config variants), in parallel; see :mod:`hbcont.parametric`.
 
     Parameters
@@ -117,6 +119,9 @@ def study(source, *, executor=None, workers=None, should_stop=None, resume=None,
     executor : concurrent.futures.Executor, optional
         Runs the cases (used, not shut down): e.g. a thread pool or a Dask
         client's ``client.get_executor()``.  Default: a process pool of ``workers``.
+    client : dask.distributed.Client, optional
+        Run the cases on this Dask cluster (``pip install "hbcont[dask]"``); a case whose
+        worker dies is run again on another worker (docs/usage.md, "Studies on a cluster").
     workers : int, optional
         Worker processes of the default pool (default: the CPU count, at most the
         number of cases); 1 runs the cases one after the other in this process.
@@ -128,6 +133,8 @@ def study(source, *, executor=None, workers=None, should_stop=None, resume=None,
         ``"done"`` cases whose config is unchanged are kept and not run again.
     on_case : callable, optional
         ``on_case(case_result)``, called as each case finishes.
+    progress : callable, optional
+        ``progress(Progress)`` as each case finishes (:mod:`hbcont.progress`).
 
     Returns
     -------
@@ -156,8 +163,8 @@ def study(source, *, executor=None, workers=None, should_stop=None, resume=None,
     from .parametric.run import study as _study
     if resume is not None and not isinstance(resume, StudyResult):
         resume = load_study(resume)
-    return _study(source, executor=executor, workers=workers, should_stop=should_stop, resume=resume,
-                  on_case=on_case)
+    return _study(source, executor=executor, client=client, workers=workers, should_stop=should_stop,
+                  resume=resume, on_case=on_case, progress=progress)
 
 
 def save_study(result, path):
@@ -228,5 +235,5 @@ def load_all(path):
     return _load_all(path)
 
 
-__all__ = ["Branch", "Table", "Config", "load_config", "ConvergenceError", "InputError", "Termination", "System",
+__all__ = ["Branch", "Table", "Config", "load_config", "ConvergenceError", "InputError", "Termination", "Progress", "System",
            "build_model", "build_system", "compare", "switch", "fold_curves", "ramp", "timesim", "resume", "solve", "sweep", "trace", "save", "load", "load_all", "study", "save_study", "load_study", "__version__"]

@@ -11,7 +11,7 @@ from .trace import trace
 def compare(config, *, step: float | None = None, name: str = "continuation", raise_on_failure: bool = True,
             should_stop=None, options: ContinuationOptions | None = None, sweep_options: SweepOptions | None = None,
             newton_options: NewtonOptions | None = None, stability_options: StabilityOptions | None = None,
-            **overrides) -> dict:
+            progress=None, **overrides) -> dict:
     """Continuation plus naive up and down sweeps, each sweep jump matched to a fold.
 
     Parameters
@@ -33,6 +33,8 @@ def compare(config, *, step: float | None = None, name: str = "continuation", ra
         Of the sweeps.
     stability_options : StabilityOptions, optional
         Of all three.
+    progress : callable, optional
+        Passed to the trace and both sweeps (:mod:`hbcont.progress`).
     **overrides
         ``[analysis]`` keys.
 
@@ -64,10 +66,11 @@ def compare(config, *, step: float | None = None, name: str = "continuation", ra
     """
     cfg = load_config(config).with_overrides(**overrides)
     branches = {"continuation": trace(cfg, name=name, raise_on_failure=raise_on_failure, should_stop=should_stop,
-                                      options=options, stability_options=stability_options)}
+                                      options=options, stability_options=stability_options, progress=progress)}
     for direction in ("up", "down"):
         b = sweep(cfg, direction, step, raise_on_failure=raise_on_failure, should_stop=should_stop,
-                  options=sweep_options, newton_options=newton_options, stability_options=stability_options)
+                  options=sweep_options, newton_options=newton_options, stability_options=stability_options,
+                  progress=progress)
         b.jumps = match_jumps(b.jumps, branches["continuation"].folds)
         branches[b.name] = b
     return branches

@@ -11,6 +11,7 @@ from ..continuation.palc import ContinuationResult, continue_branch
 from ..errors import InputError, Termination
 from ..options import ContinuationOptions, FoldCurveOptions, NewtonOptions
 from ..problem import build_system
+from ..progress import report
 from ..solvers.newton import newton
 from ..table import Table
 from ._common import check_option_types, check_result
@@ -28,7 +29,7 @@ def _window(value_range):
 
 def fold_curves(config, param: str, value_range, *, harmonics: int | None = None, log: bool | None = None,
                 seeds: int | None = None, options: ContinuationOptions | None = None, raise_on_failure: bool = False,
-                should_stop=None, fold_options: FoldCurveOptions | None = None, **overrides) -> list:
+                should_stop=None, fold_options: FoldCurveOptions | None = None, progress=None, **overrides) -> list:
     """Continue every fold of the response curve in (Omega, param); locate the cusps.
 
     Each fold satisfies ``R = 0, g = 0`` (the minimally augmented system of
@@ -66,6 +67,10 @@ def fold_curves(config, param: str, value_range, *, harmonics: int | None = None
     should_stop : callable, optional
         Polled by the traces and the continuations; True ends the search.
     fold_options : FoldCurveOptions, optional
+    progress : callable, optional
+        ``progress(Progress)``: the traces at the seed values report as ``"continuation"``,
+        each fold curve as ``"fold-curve"`` (``omega`` is then the parameter value reached,
+        ``found`` the cusps so far); see :mod:`hbcont.progress`.
     **overrides
         Other ``[analysis]`` keys.
 
@@ -122,7 +127,8 @@ def fold_curves(config, param: str, value_range, *, harmonics: int | None = None
     for mu_s in [mu0] + [float(v) for v in grid if not np.isclose(v, mu0)]:
         if should_stop is not None and should_stop():
             break
-        branch = trace(cfg.set_value(param, mu_s), stability=False, raise_on_failure=False, should_stop=should_stop)
+        branch = trace(cfg.set_value(param, mu_s), stability=False, raise_on_failure=False, should_stop=should_stop,
+                       progress=progress)
         if not len(branch.folds):
             continue
         system_s = factory(mu_s)
@@ -136,7 +142,8 @@ def fold_curves(config, param: str, value_range, *, harmonics: int | None = None
             z0 = np.append(x_f, float(w_f))
             parts = [continue_branch(fs, z0, fs.lam(mu_s), fs.lam(end), options=opts, should_stop=should_stop,
                                      window=(fs.lam(lo), fs.lam(hi)),
-                                     on_step=lambda st, fs=fs: fs.update_border(st.x, st.lam))
+                                     on_step=lambda st, fs=fs: fs.update_border(st.x, st.lam),
+                                     progress=_curve_progress(progress, fs, len(curves), (lo, hi)))
                      if not np.isclose(mu_s, end, rtol=fopts.same_rtol, atol=0.0) else None
                      for end in (hi, lo)]
             curves.append(_fold_curve_branch(fs, parts, param, log, cfg, len(curves), system_s))
@@ -145,6 +152,14 @@ def fold_curves(config, param: str, value_range, *, harmonics: int | None = None
         for c in curves:
             check_result(c, True)
     return curves
+
+
+def _curve_progress(progress, fs, k, window):
+    """The reports of fold curve ``k``'s continuation with the parameter value (not log) as ``omega``."""
+    if progress is None:
+        return None
+    return lambda p: report(progress, "fold-curve", p.done, omega=fs.mu(p.omega), window=window, found=p.found,
+                            detail=f"fold curve {k}")
 
 
 def _on_curve(curve, fs, mu, x, omega, fopts: FoldCurveOptions) -> bool:

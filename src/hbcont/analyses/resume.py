@@ -15,7 +15,7 @@ from .trace import continuation_branch
 
 
 def resume(branch: Branch, *, options: ContinuationOptions | None = None, raise_on_failure: bool = True,
-           should_stop=None) -> Branch:
+           should_stop=None, progress=None) -> Branch:
     """Continue a stored continuation branch from its last point.
 
     The step size and direction are those the interrupted run would have
@@ -32,6 +32,8 @@ def resume(branch: Branch, *, options: ContinuationOptions | None = None, raise_
         Raise :class:`ConvergenceError` when the continued branch fails (default True).
     should_stop : callable, optional
         Polled at every step; True stops again with ``user-stop``.
+    progress : callable, optional
+        ``progress(Progress)`` as for :func:`hbcont.trace`.
 
     Returns
     -------
@@ -80,7 +82,7 @@ def resume(branch: Branch, *, options: ContinuationOptions | None = None, raise_
     counters = branch.attrs.get("counters", {})
     result = continue_branch(system, x[1], float(lam[1]), lam_end, options=opts, should_stop=should_stop,
                              window=(a["omega_min"], a["omega_max"]), tangent_hint=hint,
-                             ds0=counters.get("last_ds"), lam_name="Omega")
+                             ds0=counters.get("last_ds"), lam_name="Omega", progress=progress)
     want_stability = bool(branch.attrs.get("stability", branch.stable is not None))
     new = continuation_branch(system, cfg, result, name=branch.name, direction=direction, opts=opts, stability=False)
     merged = branch.without_stability().concatenate(new)
@@ -88,7 +90,7 @@ def resume(branch: Branch, *, options: ContinuationOptions | None = None, raise_
         merged.attrs["counters"][key] = counters.get(key, 0) + result.counters.get(key, 0)
     merged.attrs["counters"]["points"] = len(merged)
     if want_stability:
-        merged = add_stability(system, merged, None, opts, should_stop)
+        merged = add_stability(system, merged, None, opts, should_stop, progress=progress)
     return check_result(merged, raise_on_failure)
 
 

@@ -18,7 +18,7 @@ from ._common import check_option_types, choice
 def sweep(config, direction: str = "up", step: float | None = None, *, name: str | None = None,
           options: SweepOptions | None = None, newton_options: NewtonOptions | None = None, stability: bool = True,
           stability_options: StabilityOptions | None = None, raise_on_failure: bool = True,
-          should_stop=None, **overrides) -> Branch:
+          should_stop=None, progress=None, **overrides) -> Branch:
     """Naive frequency sweep (the paper's method, section 7.2.2), up or down.
 
     Newton at each grid frequency starts from the previous solution; past a fold
@@ -45,6 +45,9 @@ def sweep(config, direction: str = "up", step: float | None = None, *, name: str
         Raise :class:`ConvergenceError` (carrying the partial branch) on a numerical failure (default True).
     should_stop : callable, optional
         Polled after every point; True ends the sweep with ``user-stop``.
+    progress : callable, optional
+        ``progress(Progress)`` after every point (task ``"sweep"``) and as the stability is
+        computed (``"stability"``); see :mod:`hbcont.progress`.
     **overrides
         ``[analysis]`` keys (harmonics, omega_min, omega_max, method, ...).
 
@@ -80,7 +83,7 @@ def sweep(config, direction: str = "up", step: float | None = None, *, name: str
     lo, hi = a["omega_min"], a["omega_max"]
     start, end = (lo, hi) if direction == "up" else (hi, lo)
     result = natural_sweep(system, start, end, options=opts, newton_options=newton_options or NewtonOptions(),
-                           should_stop=should_stop)
+                           should_stop=should_stop, progress=progress)
     kind = f"sweep-{direction}"
     attrs = {"message": result.message, "failed_attempts": result.failed_attempts, "sweep_step": opts.step,
              "config": cfg.text}
@@ -91,7 +94,7 @@ def sweep(config, direction: str = "up", step: float | None = None, *, name: str
         branch.jumps = jump_table(result.jumps, branch.amplitude)
         if stability:
             sopts = stability_options or StabilityOptions()
-            mus = points_multipliers(system, list(result.x), result.lam, sopts)
+            mus = points_multipliers(system, list(result.x), result.lam, sopts, progress=progress)
             branch.arrays["stable"] = np.array([is_stable(m, sopts) for m in mus])
             branch.arrays["multipliers"] = stack_multipliers(mus)
     if raise_on_failure and result.termination.failed:

@@ -16,7 +16,7 @@ from .point import solve
 
 
 def timesim(config, omega: float, *, harmonics: int | None = None, start: str = "rest",
-            options=None, name: str = "timesim", **overrides) -> Branch:
+            options=None, name: str = "timesim", progress=None, **overrides) -> Branch:
     """Time-domain steady state at one frequency, as a one-point Branch of kind ``"timesim"``.
 
     ``start="rest"`` integrates from rest (what the system settles to from
@@ -40,6 +40,9 @@ def timesim(config, omega: float, *, harmonics: int | None = None, start: str = 
         Integrator and convergence settings.
     name : str
         Branch name (default ``"timesim"``).
+    progress : callable, optional
+        ``progress(Progress)`` after every integrated period (task ``"steady-state"``;
+        :mod:`hbcont.progress`).
     **overrides
         Other ``[analysis]`` keys.
 
@@ -76,7 +79,8 @@ def timesim(config, omega: float, *, harmonics: int | None = None, start: str = 
     if start == "hb":
         pts = solve(cfg, omega, stability=False)
         s0 = state_from_hb(system, system.from_coefficients(pts.coefficients[0]), omega)
-    res = steady_state(system.model, omega, harmonics=H, initial_state=s0, options=options or SteadyStateOptions())
+    res = steady_state(system.model, omega, harmonics=H, initial_state=s0, options=options or SteadyStateOptions(),
+                       progress=progress)
     attrs = dict(system.attrs(), message=res.message, periods=res.periods, order=res.order, start=start,
                  config=cfg.text, harmonics=H)
     obs = {k: np.array([float(v)]) for k, v in res.observables.items()}
@@ -89,7 +93,7 @@ def timesim(config, omega: float, *, harmonics: int | None = None, start: str = 
 
 
 def ramp(config, direction: str = "up", *, rate: float | None = None, name: str | None = None,
-         start: str = "hb", options=None, **overrides) -> Branch:
+         start: str = "hb", options=None, progress=None, **overrides) -> Branch:
     """A slow linear frequency ramp from omega_min to omega_max (or back) in the time domain.
 
     Starts (``start="hb"``, default) from the harmonic-balance solution at the
@@ -112,6 +116,8 @@ def ramp(config, direction: str = "up", *, rate: float | None = None, name: str 
         Where the ramp starts (default ``"hb"``).
     options : RampOptions, optional
         Integrator, window and jump-detection settings.
+    progress : callable, optional
+        ``progress(Progress)`` per forcing cycle (task ``"ramp"``; :mod:`hbcont.progress`).
     **overrides
         ``[analysis]`` keys (``omega_min``, ``omega_max``, ``harmonics``, ...).
 
@@ -152,7 +158,7 @@ def ramp(config, direction: str = "up", *, rate: float | None = None, name: str 
     if start == "hb":
         pt = solve(cfg, w0, x0=system.initial_guess(w0), stability=False)
         s0 = state_from_hb(system, system.from_coefficients(pt.coefficients[0]), w0)
-    res = time_ramp(system.model, w0, w1, initial_state=s0, options=opts)
+    res = time_ramp(system.model, w0, w1, initial_state=s0, options=opts, progress=progress)
     attrs = dict(system.attrs(), config=cfg.text)
     b = res.to_branch(name=name or f"ramp-{direction}", attrs=attrs)
     if not res.success:

@@ -18,7 +18,7 @@ def trace(config, *, harmonics: int | None = None, omega_min: float | None = Non
           stability: bool = True, name: str | None = None, direction: str = "up",
           options: ContinuationOptions | None = None, stability_options: StabilityOptions | None = None,
           pieces: bool = True, isolas: int | bool = False, raise_on_failure: bool = True, should_stop=None,
-          **overrides) -> Branch:
+          progress=None, **overrides) -> Branch:
     """The complete response curve from omega_min to omega_max by arclength continuation.
 
     Passes through folds and follows unstable segments; folds are located
@@ -55,6 +55,9 @@ def trace(config, *, harmonics: int | None = None, omega_min: float | None = Non
         does not reach the end of the window.
     should_stop : callable, optional
         Polled at every step; True stops with ``user-stop`` (the partial branch is returned).
+    progress : callable, optional
+        ``progress(Progress)`` after every continuation step (task ``"continuation"``) and as the
+        stability is computed (``"stability"``); see :mod:`hbcont.progress`.
     **overrides
         Other ``[analysis]`` keys.
 
@@ -82,14 +85,16 @@ def trace(config, *, harmonics: int | None = None, omega_min: float | None = Non
     piece_options = PieceOptions() if isinstance(isolas, bool) or isolas <= 1 else \
         PieceOptions(isola_frequencies=int(isolas))
     result = trace_window(system, lam0, lam1, opts, should_stop, pieces=pieces, isolas=bool(isolas),
-                          piece_options=piece_options)
+                          piece_options=piece_options, progress=progress)
     branch = continuation_branch(system, cfg, result, name=name or "continuation", direction=direction, opts=opts,
-                                 stability=stability, stability_options=stability_options, should_stop=should_stop)
+                                 stability=stability, stability_options=stability_options, should_stop=should_stop,
+                                 progress=progress)
     return check_result(branch, raise_on_failure)
 
 
 def continuation_branch(system, cfg, result, *, name, direction, opts, stability=True,
-                        stability_options: StabilityOptions | None = None, should_stop=None) -> Branch:
+                        stability_options: StabilityOptions | None = None, should_stop=None,
+                        progress=None) -> Branch:
     """The Branch of a continuation result: points, located folds, and (``stability``) labels and bifurcations.
 
     Parameters
@@ -113,6 +118,8 @@ def continuation_branch(system, cfg, result, *, name, direction, opts, stability
     should_stop : callable, optional
         Polled during the stability computation; a stop leaves the branch
         without stability and turns ``reached-end`` into ``user-stop``.
+    progress : callable, optional
+        ``progress(Progress)`` as the stability is computed (:mod:`hbcont.progress`).
 
     Returns
     -------
@@ -128,7 +135,7 @@ def continuation_branch(system, cfg, result, *, name, direction, opts, stability
     stab, bif_rows = None, []
     if stability and len(lam):
         got = stability_of_points(system, lam, xs, fold_idx, stability_options, opts, should_stop,
-                                  counters.get("piece_starts", [0])[1:])
+                                  counters.get("piece_starts", [0])[1:], progress)
         if got is None:
             attrs["message"] += "; stability not computed (interrupted)"
             if termination is Termination.REACHED_END:

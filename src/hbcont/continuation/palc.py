@@ -19,15 +19,19 @@ thin driver that adds the parameter window, fold handling and stopping.
 """
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..errors import Termination
+from ..progress import report
 from ..options import ContinuationOptions, NewtonOptions
 from ..solvers.newton import newton
 from .folds import FoldPoint, locate_fold
 from .stepper import PALCStepper, StepFailure
+
+log = logging.getLogger(__name__)
 
 
 @dataclass
@@ -69,11 +73,13 @@ def _solve_at(system, x0, lam, opts: ContinuationOptions):
                   NewtonOptions(xtol=opts.xtol, ftol=opts.ftol, max_iter=opts.end_max_iter))
 
 
-def _insert_fold(system, st, points, window, options):
+def _insert_fold(system, st, points, window, options, lam_name="lam"):
     """Locate the fold between the last stored point and the stepper's new one; insert it if in the window."""
     lams, xs, ts, folds = points
     fold = locate_fold(system, (xs[-1], lams[-1], ts[-1]), (st.x, st.lam, st.t), options)
     st.counters["linearize"] += fold.evaluations
+    log.info("fold %s at %s = %.10g (precision %.2g, %d evaluations)", fold.status, lam_name, fold.lam,
+             fold.precision, fold.evaluations)
     if window[0] <= fold.lam <= window[1]:
         folds.append((len(xs), fold))
         lams.append(fold.lam)
@@ -101,7 +107,8 @@ def _end_at_edge(system, st, points, window, direction, options, lam_name):
 
 def continue_branch(system, x0, lam0: float, lam_end: float, *, options: ContinuationOptions = ContinuationOptions(),
                     should_stop=None, window=None, tangent_hint=None, ds0=None, on_step=None,
-                    lam_name: str = "lam", closed: bool = False, stop_when=None) -> ContinuationResult:
+                    lam_name: str = "lam", closed: bool = False, stop_when=None,
+                    progress=None) -> ContinuationResult:
     """Follow the branch through ``(x0, lam0)`` until lam leaves the window.
 
     The window is ``[lam0, lam_end]`` (or ``window=(lo, hi)``).  Folds (sign
@@ -143,6 +150,9 @@ def continue_branch(system, x0, lam0: float, lam_end: float, *, options: Continu
         ``stop_when(x, lam) -> str or None``, asked after every accepted point; a message
         ends the run there with ``Termination.EVENT`` (e.g. a switched branch that has
         rejoined the branch it left).
+    progress : callable, optional
+        ``progress(Progress)`` after every accepted point (task ``"continuation"``:
+        points so far, lam reached, the window, folds found; :mod:`hbcont.progress`).
 
     Returns
     -------
@@ -201,13 +211,14 @@ def continue_branch(system, x0, lam0: float, lam_end: float, *, options: Continu
                    f"{term.advice}")
             break
         if options.detect_folds and np.sign(st.t[-1]) != np.sign(ts[-1][-1]) and st.t[-1] != 0:
-            _insert_fold(system, st, (lams, xs, ts, folds), (lo, hi), options)
+            _insert_fold(system, st, (lams, xs, ts, folds), (lo, hi), options, lam_name)
         if st.lam > hi or st.lam < lo:
             term, msg = _end_at_edge(system, st, (lams, xs, ts), (lo, hi), direction, options, lam_name)
             break
         lams.append(st.lam)
         xs.append(st.x)
         ts.append(st.t)
+        report(progress, "continuation", len(lams), omega=st.lam, window=(lo, hi), found=len(folds))
         event = stop_when(st.x, st.lam) if stop_when is not None else None
         if event:
             term, msg = Termination.EVENT, f"{event} at {lam_name} = {st.lam:.10g}"
@@ -221,6 +232,15 @@ def continue_branch(system, x0, lam0: float, lam_end: float, *, options: Continu
             break
     else:
         msg = f"used all {options.max_steps} steps at {lam_name} = {st.lam:.10g}; {Termination.MAX_STEPS.advice}"
+    return _finish(st, (lams, xs, ts, folds), term, msg, (lo, hi), progress, f"{lam_name} = {lam0:.10g}")
+
+
+def _finish(st, points, term, msg, window, progress, start) -> ContinuationResult:
+    """The result of a run: log its end, report the last point, counters with ``points`` and ``last_ds``."""
+    lams, xs, ts, folds = points
+    log.info("continuation from %s: %s after %d points (%d steps, %d rejected): %s", start, term.value, len(lams),
+             st.counters["steps"], st.counters["rejected"], msg)
+    report(progress, "continuation", len(lams), omega=lams[-1], window=window, found=len(folds))
     counters = dict(st.counters)
     counters["points"] = len(lams)
     counters["last_ds"] = st.ds

@@ -13,17 +13,23 @@ Generic over :class:`hbcont._typing.StartingResidual`: never imports ``hb``.
 """
 from __future__ import annotations
 
+import logging
+
 import numpy as np
 
 from ..errors import Termination
 from ..options import ContinuationOptions, NewtonOptions, PieceOptions
 from ..solvers.newton import newton
 from .palc import ContinuationResult, continue_branch
+from .through import continue_through, is_closed  # noqa: F401  (re-exported: the jumps study uses them here)
+
+log = logging.getLogger(__name__)
 
 TINY = np.finfo(float).tiny
 
 
-def continue_explained(system, x0, lam0, lam1, opts: ContinuationOptions, should_stop) -> ContinuationResult:
+def continue_explained(system, x0, lam0, lam1, opts: ContinuationOptions, should_stop,
+                       progress=None) -> ContinuationResult:
     """:func:`continue_branch` in Omega; a collapsed step size is explained where the system can
     (``system.stall_note``: e.g. a force law grazing zero).
 
@@ -37,20 +43,25 @@ def continue_explained(system, x0, lam0, lam1, opts: ContinuationOptions, should
     opts : ContinuationOptions
     should_stop : callable or None
         ``should_stop() -> bool``, polled before every step.
+    progress : callable, optional
+        ``progress(Progress)`` after every accepted point (:mod:`hbcont.progress`).
 
     Returns
     -------
     ContinuationResult
     """
-    result = continue_branch(system, x0, lam0, lam1, options=opts, should_stop=should_stop, lam_name="Omega")
+    result = continue_branch(system, x0, lam0, lam1, options=opts, should_stop=should_stop, lam_name="Omega",
+                             progress=progress)
     if result.termination in (Termination.DS_BELOW_MIN, Termination.MAX_STEPS) and len(result.lam):
         note = system.stall_note(result.x[-1], result.lam[-1])
         if note:
+            log.info("why the step size collapsed: %s", note)
             result.message += "; " + note
     return result
 
 
-def start_and_continue(system, lam0, lam1, opts: ContinuationOptions, should_stop) -> ContinuationResult:
+def start_and_continue(system, lam0, lam1, opts: ContinuationOptions, should_stop,
+                       progress=None) -> ContinuationResult:
     """Continue from the first candidate start at lam0 that converges (the linear response first).
 
     Parameters
@@ -60,6 +71,8 @@ def start_and_continue(system, lam0, lam1, opts: ContinuationOptions, should_sto
         Start frequency Omega and the end aimed at.
     opts : ContinuationOptions
     should_stop : callable or None
+    progress : callable, optional
+        As for :func:`continue_explained`.
 
     Returns
     -------
@@ -69,13 +82,15 @@ def start_and_continue(system, lam0, lam1, opts: ContinuationOptions, should_sto
     """
     result = None
     for x0 in system.candidate_starts(lam0):
-        result = continue_explained(system, x0, lam0, lam1, opts, should_stop)
+        result = continue_explained(system, x0, lam0, lam1, opts, should_stop, progress)
         if result.termination is not Termination.START_FAILED:
             break
+        log.info("start at Omega = %.10g did not converge; trying the next candidate start", lam0)
     return result
 
 
-def add_other_pieces(system, first, lam0, lam1, opts, should_stop, options: PieceOptions = PieceOptions()):
+def add_other_pieces(system, first, lam0, lam1, opts, should_stop, options: PieceOptions = PieceOptions(),
+                     progress=None):
     """Trace the solutions at the window ends that the first piece does not contain.
 
     At ``lam1``, then at ``lam0``, every candidate start is corrected by Newton at that frequency;
@@ -94,6 +109,8 @@ def add_other_pieces(system, first, lam0, lam1, opts, should_stop, options: Piec
         ``should_stop() -> bool``, polled before every start and step.
     options : PieceOptions
         ``max_pieces`` (pieces in all, ``first`` included), ``point_rtol``, ``lam_rtol``.
+    progress : callable, optional
+        As for :func:`continue_explained`.
 
     Returns
     -------
@@ -109,64 +126,11 @@ def add_other_pieces(system, first, lam0, lam1, opts, should_stop, options: Piec
                          residual=lambda z: system.residual(z, edge))
             if not sol.converged or any(has_point(p, sol.x, edge, options) for p in pieces):
                 continue
-            piece = continue_explained(system, sol.x, edge, other, opts, should_stop)
+            piece = continue_explained(system, sol.x, edge, other, opts, should_stop, progress)
             if len(piece.lam) > 1:
+                log.info("another piece from Omega = %.10g: %d points", edge, len(piece.lam))
                 pieces.append(piece)
     return pieces[0] if len(pieces) == 1 else join_pieces(pieces)
-
-
-def continue_through(system, x0, lam: float, window, opts: ContinuationOptions, should_stop=None) -> list:
-    """The curve through the solution ``(x0, lam)`` inside ``window = (lo, hi)``, as one or two runs.
-
-    From a window end, one run across the whole window (a detached piece comes back to the end
-    it started from).  From inside, one half in ``[lam, hi]`` and one in ``[lo, lam]``, each
-    stopping where it leaves its half: both halves of a closed curve (an isola) come back to
-    ``lam`` and end with ``LEFT_WINDOW``, a curve that reaches the window ends with ``REACHED_END``.
-    Unlike :func:`add_isolas` the start may come from anywhere (e.g. an independent solver).
-
-    Parameters
-    ----------
-    system : Residual
-        :class:`hbcont._typing.Residual`.
-    x0 : (n,) array
-        A solution (or a good start) at ``lam``.
-    lam : float
-    window : (lo, hi)
-    opts : ContinuationOptions
-    should_stop : callable, optional
-        Polled at every step.
-
-    Returns
-    -------
-    list of (direction, ContinuationResult)
-        direction ``"up"`` (towards hi) or ``"down"``.
-    """
-    lo, hi = window
-    if lam >= hi:
-        runs = [("down", lo, (lo, hi))]
-    elif lam <= lo:
-        runs = [("up", hi, (lo, hi))]
-    else:
-        runs = [("up", hi, (lam, hi)), ("down", lo, (lo, lam))]
-    return [(tag, continue_branch(system, x0, lam, end, options=opts, should_stop=should_stop, window=part,
-                                  lam_name="Omega")) for tag, end, part in runs]
-
-
-def is_closed(runs) -> bool:
-    """Do the two halves of :func:`continue_through` from inside the window form a closed curve (an isola)?
-
-    True when there are two runs and both ended with ``LEFT_WINDOW`` (each came back to the start
-    frequency instead of reaching an end of the window).
-
-    Parameters
-    ----------
-    runs : list of (str, ContinuationResult)
-
-    Returns
-    -------
-    bool
-    """
-    return len(runs) == 2 and all(r.termination is Termination.LEFT_WINDOW for _, r in runs)
 
 
 def crossing_states(result: ContinuationResult, lam) -> list:
@@ -221,7 +185,8 @@ def distinct_solutions(system, lam, options: PieceOptions = PieceOptions()) -> l
     return sols
 
 
-def add_isolas(system, result, lam0, lam1, opts, should_stop, options: PieceOptions = PieceOptions()):
+def add_isolas(system, result, lam0, lam1, opts, should_stop, options: PieceOptions = PieceOptions(),
+               progress=None):
     """Trace solutions that the branch does not contain (isolated closed curves).
 
     At ``options.isola_frequencies`` frequencies spread over the window, the solutions
@@ -240,6 +205,8 @@ def add_isolas(system, result, lam0, lam1, opts, should_stop, options: PieceOpti
         ``should_stop() -> bool``, polled at every frequency and step.
     options : PieceOptions
         ``isola_frequencies``, ``max_isolas``, ``same_rtol``, ``on_piece_rtol``, ``min_isola_points``.
+    progress : callable, optional
+        As for :func:`continue_explained`.
 
     Returns
     -------
@@ -263,9 +230,10 @@ def add_isolas(system, result, lam0, lam1, opts, should_stop, options: PieceOpti
             if dist[k] < options.on_piece_rtol:  # every solution is (to interpolation accuracy) on a traced piece
                 break
             iso = continue_branch(system, sols[k], lam, hi, options=opts, should_stop=should_stop,
-                                  window=(lo, hi), lam_name="Omega", closed=True)
+                                  window=(lo, hi), lam_name="Omega", closed=True, progress=progress)
             if len(iso.lam) < options.min_isola_points:
                 break
+            log.info("isola through Omega = %.10g: %d points", lam, len(iso.lam))
             pieces.append(iso)
     return pieces[0] if len(pieces) == 1 else join_pieces(flatten_pieces(pieces))
 
@@ -359,7 +327,8 @@ def join_pieces(pieces) -> ContinuationResult:
 
 
 def trace_window(system, lam0, lam1, opts: ContinuationOptions, should_stop, *, pieces: bool = True,
-                 isolas: bool = False, piece_options: PieceOptions = PieceOptions()) -> ContinuationResult:
+                 isolas: bool = False, piece_options: PieceOptions = PieceOptions(),
+                 progress=None) -> ContinuationResult:
     """The whole response curve in the window from lam0 towards lam1.
 
     The first piece from the first converging start at lam0; then (``pieces``) the
@@ -380,18 +349,20 @@ def trace_window(system, lam0, lam1, opts: ContinuationOptions, should_stop, *, 
     isolas : bool
         Search for isolas (default False; only when the curve so far ended successfully).
     piece_options : PieceOptions
+    progress : callable, optional
+        ``progress(Progress)`` after every accepted point of every piece (:mod:`hbcont.progress`).
 
     Returns
     -------
     ContinuationResult
         With ``counters["piece_starts"]`` when pieces were joined.
     """
-    result = start_and_continue(system, lam0, lam1, opts, should_stop)
+    result = start_and_continue(system, lam0, lam1, opts, should_stop, progress)
     if pieces and (result.termination in (Termination.LEFT_WINDOW, Termination.REACHED_END)
                    or (result.termination is Termination.DS_BELOW_MIN and len(result.lam))):
-        result = add_other_pieces(system, result, lam0, lam1, opts, should_stop, piece_options)
+        result = add_other_pieces(system, result, lam0, lam1, opts, should_stop, piece_options, progress)
     if isolas and result.termination.success:
-        result = add_isolas(system, result, lam0, lam1, opts, should_stop, piece_options)
+        result = add_isolas(system, result, lam0, lam1, opts, should_stop, piece_options, progress)
     return result
 
 

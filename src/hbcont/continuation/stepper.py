@@ -6,6 +6,7 @@ over it (see the module docstring of :mod:`hbcont.continuation.palc` for the met
 """
 from __future__ import annotations
 
+import logging
 import math
 
 import numpy as np
@@ -14,6 +15,7 @@ from scipy.linalg.lapack import dgesv
 from ..options import ContinuationOptions, NewtonOptions
 from ..solvers.newton import newton
 
+log = logging.getLogger(__name__)
 
 def _solve(A, b):
     """``A^-1 b`` by LAPACK dgesv (a few microseconds less per call than numpy.linalg.solve for the small
@@ -182,6 +184,8 @@ class PALCStepper:
             if ok:
                 break
             self.counters["rejected"] += 1
+            log.debug("step rejected at lam = %.10g with ds = %.3g (%s); ds *= %g", self.lam, self.ds, info,
+                      o.step_shrink)
             self.ds *= o.step_shrink
             if self.ds < o.ds_min:
                 raise StepFailure(f"step size {self.ds:.3g} fell below ds_min = {o.ds_min:g} at lam = "
@@ -196,7 +200,10 @@ class PALCStepper:
         self.t = t / self.norm(t)  # unit length in the metric of the new point
         self.counters["steps"] += 1
         factor = o.target_iter / max(nit, 1)
-        self.ds = min(o.ds_max, self.ds * min(o.step_growth, max(o.step_shrink, factor)))
+        ds_new = min(o.ds_max, self.ds * min(o.step_growth, max(o.step_shrink, factor)))
+        if log.isEnabledFor(logging.DEBUG):
+            log.debug("step to lam = %.10g: %d corrector iterations, ds %.3g -> %.3g", lam, nit, self.ds, ds_new)
+        self.ds = ds_new
         return y_old
 
     def _attempt(self, ds):

@@ -12,13 +12,17 @@ The sweep is generic: ``system`` is a :class:`hbcont._typing.StartingResidual`
 """
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..errors import Termination
 from ..options import NewtonOptions, SweepOptions
+from ..progress import report
 from ..solvers.newton import newton
+
+log = logging.getLogger(__name__)
 
 
 @dataclass
@@ -106,7 +110,8 @@ def _same(a, b, rtol):
 
 
 def natural_sweep(system, lam_start: float, lam_end: float, *, options: SweepOptions = SweepOptions(),
-                  newton_options: NewtonOptions = NewtonOptions(), x0=None, should_stop=None) -> SweepResult:
+                  newton_options: NewtonOptions = NewtonOptions(), x0=None, should_stop=None,
+                  progress=None) -> SweepResult:
     """Sweep ``lam`` from ``lam_start`` to ``lam_end`` on a fixed grid; see the module docstring.
 
     Each grid point starts Newton from the previous solution; when that fails,
@@ -130,6 +135,9 @@ def natural_sweep(system, lam_start: float, lam_end: float, *, options: SweepOpt
     should_stop : callable, optional
         ``should_stop() -> bool``, polled after every point; True ends the sweep
         with ``Termination.USER_STOP`` and keeps what it has.
+    progress : callable, optional
+        ``progress(Progress)`` after every point (task ``"sweep"``: points of the grid, Omega,
+        jumps so far; :mod:`hbcont.progress`).
 
     Returns
     -------
@@ -151,6 +159,8 @@ def natural_sweep(system, lam_start: float, lam_end: float, *, options: SweepOpt
         if not res.converged:
             failed += 1
             fresh, tried = _fresh_start(system, solve, lam, x_prev)
+            log.info("sweep: Newton from the previous point failed at Omega = %.6g (%s); fresh start from %d "
+                     "candidates: %s", lam, res.message, tried, "converged" if fresh.converged else "failed")
             if not fresh.converged:
                 term = Termination.START_FAILED if i == 0 else Termination.NEWTON_FAILED
                 what = "the linear start" if tried == 1 else f"{tried} fresh starts (the linear response and " \
@@ -173,10 +183,13 @@ def natural_sweep(system, lam_start: float, lam_end: float, *, options: SweepOpt
             cause = "discontinuity"
         if cause is not None:
             jumps.append(SweepJump(i, float(lams[-1]), float(lam), cause))
+            log.info("sweep: jump between Omega = %.6g and %.6g (%s)", lams[-1], lam, cause)
         lams.append(float(lam))
         xs.append(res.x)
         nits.append(res.nit)
         x_prev = res.x
+        report(progress, "sweep", i + 1, total=len(grid), omega=float(lam), window=(min(grid[0], grid[-1]),
+               max(grid[0], grid[-1])), found=len(jumps))
         if should_stop is not None and should_stop():
             return SweepResult(np.array(lams), np.array(xs), np.array(nits, int), jumps, Termination.USER_STOP,
                                f"stopped by the user at Omega = {lam:.6g}", failed)

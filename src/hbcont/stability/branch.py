@@ -17,6 +17,7 @@ branch as points of their own, so that stable and unstable segments meet exactly
 """
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -28,6 +29,8 @@ from ..table import Table
 from .classify import change_kind, n_unstable
 from .locate import locate_on_chord
 from .multipliers import point_multipliers, points_multipliers
+
+log = logging.getLogger(__name__)
 
 
 @dataclass
@@ -41,7 +44,7 @@ class StabilityResult:
 
 def branch_stability(system, lam, xs, fold_indices=(), options: StabilityOptions = StabilityOptions(),
                      continuation_options: ContinuationOptions = ContinuationOptions(),
-                     should_stop=None, breaks=()) -> StabilityResult | None:
+                     should_stop=None, breaks=(), progress=None) -> StabilityResult | None:
     """Multipliers, labels and located bifurcations for the points of a branch.
 
     Every located fold is a ``"fold"`` bifurcation, and a label change within
@@ -71,6 +74,8 @@ def branch_stability(system, lam, xs, fold_indices=(), options: StabilityOptions
     breaks : sequence of int
         Indices where a new, disconnected piece of the curve starts (no label
         change is located across them).
+    progress : callable, optional
+        ``progress(Progress)`` as the multipliers are computed (:mod:`hbcont.progress`).
 
     Returns
     -------
@@ -78,7 +83,7 @@ def branch_stability(system, lam, xs, fold_indices=(), options: StabilityOptions
         None when ``should_stop()`` became true.
     """
     lam = np.asarray(lam, dtype=float)
-    mus = points_multipliers(system, xs, lam, options, should_stop=should_stop)
+    mus = points_multipliers(system, xs, lam, options, should_stop=should_stop, progress=progress)
     if mus is None:
         return None
     k = max((m.size for m in mus), default=0)
@@ -106,6 +111,7 @@ def branch_stability(system, lam, xs, fold_indices=(), options: StabilityOptions
         ya = np.append(xs[i], lam[i])
         yb = np.append(xs[i + 1], lam[i + 1])
         y, status, prec = locate_on_chord(system, ya, yb, kind, options, continuation_options, mus[i], mus[i + 1])
+        log.info("%s %s at Omega = %.10g (between points %d and %d)", kind, status, y[-1], i, i + 1)
         bifs.append({"index": i + 1, "lam": float(y[-1]), "x": y[:-1], "kind": kind, "status": status,
                      "precision": float(prec * abs(lam[i + 1] - lam[i]))})
     # de-duplicate: a fold point changes the count on one side only
@@ -174,7 +180,7 @@ def insert_bifurcations(system, lam, xs, stab, fold_idx, options: StabilityOptio
     return new_lam, new_x, out, new_folds, rows
 
 
-def stability_of_points(system, lam, xs, fold_idx, options, copts, should_stop, breaks):
+def stability_of_points(system, lam, xs, fold_idx, options, copts, should_stop, breaks, progress=None):
     """Labels, multipliers and inserted bifurcation points; None when interrupted.
 
     :func:`branch_stability` followed by :func:`insert_bifurcations`.
@@ -194,6 +200,8 @@ def stability_of_points(system, lam, xs, fold_idx, options, copts, should_stop, 
     should_stop : callable or None
     breaks : sequence of int
         Indices where disconnected pieces start.
+    progress : callable, optional
+        As for :func:`branch_stability`.
 
     Returns
     -------
@@ -201,7 +209,8 @@ def stability_of_points(system, lam, xs, fold_idx, options, copts, should_stop, 
         What :func:`insert_bifurcations` returns.
     """
     sopts = options or StabilityOptions()
-    stab = branch_stability(system, lam, xs, fold_idx, sopts, copts, should_stop=should_stop, breaks=breaks)
+    stab = branch_stability(system, lam, xs, fold_idx, sopts, copts, should_stop=should_stop, breaks=breaks,
+                            progress=progress)
     if stab is None:
         return None
     return insert_bifurcations(system, lam, xs, stab, fold_idx, sopts)
@@ -235,7 +244,8 @@ def attach_stability(branch: Branch, stab: StabilityResult, bif_rows) -> Branch:
 
 
 def add_stability(system, branch: Branch, options: StabilityOptions | None = None,
-                  continuation_options: ContinuationOptions | None = None, should_stop=None) -> Branch:
+                  continuation_options: ContinuationOptions | None = None, should_stop=None,
+                  progress=None) -> Branch:
     """Floquet multipliers and labels at every point of ``branch``, bifurcations located and inserted.
 
     If ``should_stop()`` turns true during the computation the branch is
@@ -252,6 +262,8 @@ def add_stability(system, branch: Branch, options: StabilityOptions | None = Non
     continuation_options : ContinuationOptions, optional
         The corrector settings of the location on the chord.
     should_stop : callable, optional
+    progress : callable, optional
+        ``progress(Progress)`` as the multipliers are computed (:mod:`hbcont.progress`).
 
     Returns
     -------
@@ -262,7 +274,7 @@ def add_stability(system, branch: Branch, options: StabilityOptions | None = Non
     fold_idx = [int(i) for i in branch.folds.index]
     got = stability_of_points(system, list(branch.omega), xs, fold_idx, options,
                               continuation_options or ContinuationOptions(), should_stop,
-                              branch.piece_starts()[1:])
+                              branch.piece_starts()[1:], progress)
     if got is None:
         branch.attrs["message"] = branch.attrs.get("message", "") + "; stability not computed (interrupted)"
         if branch.termination is Termination.REACHED_END:

@@ -13,6 +13,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..options import StabilityOptions
+from ..progress import report
 from .hill import floquet_exponents_batch, floquet_multipliers
 from .hill_sorting import multipliers_of
 from .monodromy import fastest_frequency, mean_matrix, monodromy_multipliers
@@ -95,7 +96,7 @@ def _monodromy(psys, options: StabilityOptions):
                                  min_steps=options.monodromy_min_steps)
 
 
-def points_multipliers(system, xs, lams, options: StabilityOptions, should_stop=None):
+def points_multipliers(system, xs, lams, options: StabilityOptions, should_stop=None, progress=None):
     """Floquet multipliers of many solutions ``(x_i, lam_i)``: a list of arrays, largest modulus first.
 
     The same numbers as :func:`point_multipliers` point by point; the points
@@ -114,6 +115,9 @@ def points_multipliers(system, xs, lams, options: StabilityOptions, should_stop=
     options : StabilityOptions
     should_stop : callable, optional
         ``should_stop() -> bool``, polled at every point.
+    progress : callable, optional
+        ``progress(Progress)`` (task ``"stability"``: points done of all) after every monodromy
+        and every stack of Hill matrices (:mod:`hbcont.progress`).
 
     Returns
     -------
@@ -128,6 +132,7 @@ def points_multipliers(system, xs, lams, options: StabilityOptions, should_stop=
     check_options(options)
     H = system.harmonics if options.harmonics is None else options.harmonics
     out = [None] * len(xs)
+    done, total = 0, len(xs)
     groups = {}
     systems = system.variational_systems(xs, lams, 2 * H, mode_cutoff=options.mode_cutoff) if len(xs) else []
     for i, psys in enumerate(systems):
@@ -136,6 +141,8 @@ def points_multipliers(system, xs, lams, options: StabilityOptions, should_stop=
         Hs = hill_harmonics(system, options, psys.n)
         if choose_method(system, psys, Hs, options) == "monodromy":
             out[i] = _monodromy(psys, options)
+            done += 1
+            report(progress, "stability", done, total=total, omega=float(lams[i]))
         else:
             groups.setdefault((psys.n, psys.B.shape[0], Hs), []).append((i, psys))
     chunk = options.hill_chunk
@@ -147,6 +154,8 @@ def points_multipliers(system, xs, lams, options: StabilityOptions, should_stop=
             exps = floquet_exponents_batch([ps for _, ps in part], Hs, options.sorting)
             for (i, ps), ex in zip(part, exps):
                 out[i] = multipliers_of(ex, ps.Omega)
+            done += len(part)
+            report(progress, "stability", done, total=total, omega=float(lams[part[-1][0]]))
     return out
 
 

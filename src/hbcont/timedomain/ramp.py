@@ -53,6 +53,7 @@ from ..branch import Branch
 from ..checks import check
 from ..errors import InputError, RampStatus
 from ..options import RampOptions
+from ..progress import report
 from ..table import Table
 from .equations import as_ode, fourier_coefficients
 from .integrate import integrate, ivp_settings
@@ -257,8 +258,26 @@ _CROSSINGS_PER_CYCLE = 8
 _MIN_SEGMENTS = 1000
 
 
+def _reporting(fun, schedule: RampSchedule, progress):
+    """``fun`` that reports every forcing cycle the integration reaches (the integrator's own steps, untouched)."""
+    if progress is None:
+        return fun
+    last = [0]
+    total = schedule.windows
+    window = tuple(sorted((schedule.omega_start, schedule.omega_end)))
+
+    def watched(T, s):
+        cycles = int(schedule.phase(T) // (2.0 * np.pi))
+        if cycles > last[0]:
+            last[0] = cycles
+            report(progress, "ramp", min(cycles, total), total=total, omega=float(schedule.omega(T)), window=window)
+        return fun(T, s)
+
+    return watched
+
+
 def ramp(system, omega_start: float, omega_end: float, *, initial_state=None,
-         options: RampOptions = RampOptions()) -> RampResult:
+         options: RampOptions = RampOptions(), progress=None) -> RampResult:
     """Integrate through a slow linear frequency ramp and record the envelope.
 
     Parameters
@@ -270,6 +289,9 @@ def ramp(system, omega_start: float, omega_end: float, *, initial_state=None,
         State at T = 0 (phase 0).  Default: the steady state at Omega_a
         from rest (``options.settle_*``).
     options : RampOptions
+    progress : callable, optional
+        ``progress(Progress)``: the settling start as ``"steady-state"``, then every forcing cycle
+        integrated (task ``"ramp"``, cycles of all, Omega reached; :mod:`hbcont.progress`).
 
     Returns
     -------
@@ -282,7 +304,8 @@ def ramp(system, omega_start: float, omega_end: float, *, initial_state=None,
     direction = "up" if omega_end > omega_start else "down"
     start, s0 = None, None
     if initial_state is None:
-        start = steady_state(ode, schedule.omega_start, harmonics=1, options=options.settle_options())
+        start = steady_state(ode, schedule.omega_start, harmonics=1, options=options.settle_options(),
+                             progress=progress)
         if not start.success:
             return _empty(ode, RampStatus.SETTLE_FAILED, f"{start.message}; {RampStatus.SETTLE_FAILED.advice}",
                           direction, schedule, start, options)
@@ -296,7 +319,7 @@ def ramp(system, omega_start: float, omega_end: float, *, initial_state=None,
     theta = 2.0 * np.pi * np.arange(W * Nw) / Nw
     grid = np.append(schedule.time_at_phase(theta), schedule.duration)
     kw = ivp_settings(ode, options.method, options.rtol, options.atol, options.max_step)
-    run = integrate(ramp_field(ode, schedule), (0.0, schedule.duration), s0, kw,
+    run = integrate(_reporting(ramp_field(ode, schedule), schedule, progress), (0.0, schedule.duration), s0, kw,
                     kinks=ode.kinks if options.split_at_kinks else None, t_eval=grid,
                     max_segments=max(_MIN_SEGMENTS, _CROSSINGS_PER_CYCLE * (W + 1)))
     if run.success:

@@ -41,6 +41,7 @@ import numpy as np
 from ..checks import check, count
 from ..errors import SteadyStateStatus
 from ..options import SteadyStateOptions
+from ..progress import report
 from .equations import as_ode, fourier_coefficients
 from .integrate import frequency_field, integrate, ivp_settings
 
@@ -185,7 +186,7 @@ def _validate(ode, Omega, harmonics, initial_state, options):
 # ---------------------------------------------------------------- driver
 
 def steady_state(system, Omega: float, *, harmonics: int = 7, initial_state=None,
-                 options: SteadyStateOptions = SteadyStateOptions()) -> SteadyStateResult:
+                 options: SteadyStateOptions = SteadyStateOptions(), progress=None) -> SteadyStateResult:
     """Integrate to the steady periodic response at frequency Omega and analyse it.
 
     Parameters
@@ -200,6 +201,9 @@ def steady_state(system, Omega: float, *, harmonics: int = 7, initial_state=None
         State at T = 0 (default: rest).  :func:`state_from_hb` builds one
         from a harmonic-balance solution.
     options : SteadyStateOptions
+    progress : callable, optional
+        ``progress(Progress)`` after every period (task ``"steady-state"``: periods of the
+        ``max_periods`` budget, the period-to-period change; :mod:`hbcont.progress`).
 
     Returns
     -------
@@ -237,6 +241,7 @@ def steady_state(system, Omega: float, *, harmonics: int = 7, initial_state=None
         change = [relative_change(s, history[-m], run.amplitude, options.scale_floor, options.atol)
                   for m in range(1, min(M, len(history)) + 1)]
         changes.append(change[0])
+        report(progress, "steady-state", k, total=options.max_periods, omega=Omega, detail=f"change {change[0]:.1e}")
         history = (history + [s])[-(M + 1):]
         ok = np.zeros(M + 1, dtype=bool)
         ok[1:len(change) + 1] = np.array(change) <= options.tol
