@@ -10,13 +10,15 @@ import sys
 
 from ..errors import InputError
 from .compute import cmd_compare, cmd_folds, cmd_ramp, cmd_run, cmd_sweep, cmd_timesim, cmd_trace
-from .files import cmd_info, cmd_plot, cmd_study
+from .files import cmd_export, cmd_info, cmd_plot, cmd_study
 from .parser import build_parser
+from .progress import ProgressBars, bars_wanted, configure_logging, reset_logging
 from .runtime import EXIT_FAILURE, EXIT_INPUT, EXIT_INTERRUPTED, EXIT_OK, Failure, Interrupted, StopFlag, UsageError
 
 
 COMMANDS = {"trace": cmd_trace, "compare": cmd_compare, "folds": cmd_folds, "timesim": cmd_timesim, "ramp": cmd_ramp,
-            "sweep": cmd_sweep, "study": cmd_study, "run": cmd_run, "info": cmd_info, "plot": cmd_plot}
+            "sweep": cmd_sweep, "study": cmd_study, "run": cmd_run, "info": cmd_info, "plot": cmd_plot,
+            "export": cmd_export}
 
 
 def main(argv=None) -> int:
@@ -40,10 +42,12 @@ def main(argv=None) -> int:
         if getattr(args, "name", None) is not None:
             from ..branch import validate_name
             validate_name(args.name)
+        configure_logging(getattr(args, "verbose", 0))
         stop.install()
         import warnings
-        with warnings.catch_warnings():  # numerical trouble is reported through statuses, not numpy warnings
-            warnings.simplefilter("ignore", RuntimeWarning)
+        with warnings.catch_warnings(), ProgressBars(bars_wanted(args)) as bars:
+            warnings.simplefilter("ignore", RuntimeWarning)  # numerical trouble is reported through statuses
+            args.progress = bars
             COMMANDS[args.command](args, stop)
         return EXIT_OK
     except (InputError, UsageError) as exc:
@@ -61,4 +65,6 @@ def main(argv=None) -> int:
     except BrokenPipeError:  # e.g. `hbcont info FILE | head`
         sys.stderr.close()
         return EXIT_OK
+    finally:
+        reset_logging()
 

@@ -22,7 +22,7 @@ def cmd_trace(args, stop):
         output = args.output or args.resume
         check_output(output)
         stored = load(args.resume, args.name)
-        b = run_branch(lambda st: api.resume(stored, should_stop=st), output, stop, "resume")
+        b = run_branch(lambda st: api.resume(stored, should_stop=st, progress=args.progress), output, stop, "resume")
         print(one_line(b, output))
         return
     if not args.config or not args.output:
@@ -32,7 +32,7 @@ def cmd_trace(args, stop):
     b = run_branch(lambda st: api.trace(args.config, harmonics=args.harmonics, period=args.period,
                                         omega_min=args.omega_min, omega_max=args.omega_max,
                                         stability=not args.no_stability, name=args.name, direction=args.direction,
-                                        isolas=args.isolas, should_stop=st),
+                                        isolas=args.isolas, should_stop=st, progress=args.progress),
                    args.output, stop, "trace")
     print(one_line(b, args.output))
 
@@ -46,7 +46,7 @@ def cmd_folds(args, stop):
     cfg.set_value(args.param, args.range[1])
     log = {"auto": None, "yes": True, "no": False}[args.log]
     curves = api.fold_curves(cfg, args.param, tuple(args.range), harmonics=args.harmonics, log=log,
-                             should_stop=stop)
+                             should_stop=stop, progress=args.progress)
     if not curves:
         raise Failure(f"no fold found for {args.param} in [{args.range[0]:g}, {args.range[1]:g}] "
                        f"(the response curve has no jump there); nothing was saved")
@@ -66,7 +66,8 @@ def cmd_timesim(args, stop):
     check_output(args.output)
     b = run_branch(lambda st: api.timesim(args.config, args.omega, harmonics=args.harmonics,
                                            start="hb" if args.from_hb else "rest",
-                                           name=args.name or "timesim"), args.output, stop, "timesim")
+                                           name=args.name or "timesim", progress=args.progress),
+                   args.output, stop, "timesim")
     print(f"timesim at Omega = {args.omega:g}: {b.attrs.get('periods')} periods, amplitude {b.amplitude[0]:.6g}, "
           f"{b.termination}; saved to {args.output}")
 
@@ -76,7 +77,7 @@ def cmd_ramp(args, stop):
     check_output(args.output)
     b = run_branch(lambda st: api.ramp(args.config, args.direction, rate=args.rate, name=args.name,
                                         start="rest" if args.from_rest else "hb",
-                                        omega_min=args.omega_min, omega_max=args.omega_max),
+                                        omega_min=args.omega_min, omega_max=args.omega_max, progress=args.progress),
                     args.output, stop, "ramp")
     print(one_line(b, args.output))
     for j in b.jumps.rows():
@@ -92,7 +93,7 @@ def cmd_compare(args, stop):
         check_output(args.figure, (".png", ".pdf", ".svg"))
     branches = api.compare(args.config, step=args.step, harmonics=args.harmonics, period=args.period,
                            omega_min=args.omega_min, omega_max=args.omega_max, name=args.name or "continuation",
-                           raise_on_failure=False, should_stop=stop)
+                           raise_on_failure=False, should_stop=stop, progress=args.progress)
     save(list(branches.values()), args.output, append=True)
     cont = branches["continuation"]
     print(f"compare: continuation {len(cont)} points, {len(cont.folds)} folds; saved to {args.output}")
@@ -105,7 +106,7 @@ def cmd_compare(args, stop):
         import matplotlib
         matplotlib.use("Agg")
         from ..plotting import plot_comparison
-        fig, _ = plot_comparison(branches, args.quantity, title=Path(args.config).stem)
+        fig, _ = plot_comparison(branches, args.quantity, db=args.db, zoom=args.zoom, title=Path(args.config).stem)
         atomic_savefig(fig, Path(args.figure))
         print(f"  wrote {args.figure}")
     failed = [b for b in branches.values() if not b.success and b.termination != "user-stop"]
@@ -120,7 +121,8 @@ def cmd_sweep(args, stop):
     check_output(args.output)
     b = run_branch(lambda st: api.sweep(args.config, args.direction, args.step, name=args.name,
                                          harmonics=args.harmonics, period=args.period, omega_min=args.omega_min,
-                                         omega_max=args.omega_max, should_stop=st), args.output, stop, "sweep")
+                                         omega_max=args.omega_max, should_stop=st, progress=args.progress),
+                   args.output, stop, "sweep")
     print(one_line(b, args.output))
 
 
@@ -135,7 +137,7 @@ def cmd_run(args, stop):
     stem = Path(args.config).stem
     h5 = out / f"{stem}.h5"
     t0 = time.perf_counter()
-    b = run_branch(lambda st: api.trace(cfg, should_stop=st), h5, stop, "trace")
+    b = run_branch(lambda st: api.trace(cfg, should_stop=st, progress=args.progress), h5, stop, "trace")
     elapsed = time.perf_counter() - t0
     law = f"p = {b.attrs['p']:g}, q = {b.attrs['q']:g}, " if "p" in b.attrs else ""
     fig, _ = plot_overview([b], title=f"{stem}: {law}H = {b.attrs['harmonics']}")

@@ -74,6 +74,8 @@ def _continuation_commands(sub):
     c.add_argument("--step", type=_positive_float, help="sweep step (default analysis.sweep_step)")
     c.add_argument("--figure", help="also write the comparison figure (PNG/PDF/SVG)")
     c.add_argument("--quantity", choices=QUANTITIES, default="amplitude")
+    c.add_argument("--db", action="store_true", help="the figure in decibels (ship powers re 1e-12 W)")
+    c.add_argument("--zoom", action="store_true", help="the figure with a panel zooming on each jump region")
 
     s = sub.add_parser("sweep", help="naive up or down frequency sweep (the paper's method)")
     _common(s)
@@ -119,6 +121,9 @@ def _file_commands(sub):
                     help="worker processes (default: the CPU count, at most the number of cases; 1 = no pool)")
     st.add_argument("--resume", action="store_true",
                     help="keep the done cases of OUTPUT and run the failed and missing ones")
+    st.add_argument("--scheduler", metavar="ADDRESS",
+                    help="run the cases on a Dask cluster: a scheduler address (tcp://host:8786), or local:N for a "
+                         "LocalCluster of N worker processes (needs `pip install \"hbcont[dask]\"`)")
     r = sub.add_parser("run", help="trace a config end to end: HDF5 file, PNG figure and a summary")
     r.add_argument("config", help="TOML config file")
     r.add_argument("-o", "--output-dir", default="results", help="output folder (default: results)")
@@ -127,12 +132,20 @@ def _file_commands(sub):
     i.add_argument("file")
     i.add_argument("--json", action="store_true", help="machine-readable output")
 
-    pl = sub.add_parser("plot", help="plot the branches of an HDF5 file")
+    pl = sub.add_parser("plot", help="plot the branches of an HDF5 file (a study file: one curve per case; "
+                                     "fold curves: the (Omega, parameter) plane)")
     pl.add_argument("file")
     pl.add_argument("-o", "--output", required=True, help="figure file (PNG, PDF, SVG)")
-    pl.add_argument("--quantity", choices=QUANTITIES, default="amplitude")
-    pl.add_argument("--db", action="store_true", help="decibels (powers re 1e-12 W)")
+    pl.add_argument("--quantity", choices=QUANTITIES, action="append",
+                    help="what to plot (default amplitude); repeat for one panel per quantity")
+    pl.add_argument("--db", action="store_true",
+                    help="decibels: the ship's powers in dB re 1e-12 W (the paper's convention), others 20 log10")
+    pl.add_argument("--zoom", action="store_true", help="add a panel that zooms on each jump region")
     pl.add_argument("--branch", action="append", help="only these branches (repeatable)")
+
+    ex = sub.add_parser("export", help="write every branch of an HDF5 file as CSV (one file per branch)")
+    ex.add_argument("file")
+    ex.add_argument("--csv", required=True, metavar="DIR", help="output folder (created if missing)")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -151,4 +164,8 @@ def build_parser() -> argparse.ArgumentParser:
     _continuation_commands(sub)
     _time_domain_commands(sub)
     _file_commands(sub)
+    for sp in sub.choices.values():
+        sp.add_argument("-v", "--verbose", action="count", default=0,
+                        help="log what the solvers decide: -v folds, bifurcations, fresh starts; -vv every step")
+        sp.add_argument("-q", "--quiet", action="store_true", help="no progress bars")
     return p

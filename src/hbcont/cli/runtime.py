@@ -125,13 +125,15 @@ def run_branch(compute, output, stop: StopFlag, label: str):
     Interrupted
         When the branch ends in ``user-stop`` (after saving it).
     """
+    from .text import short_message
     try:
         branch = compute(stop)
     except ConvergenceError as exc:
         if exc.partial is not None and len(exc.partial):
             save_partial(exc.partial, output)
-            raise Failure(f"{label} failed: {exc}; partial result ({len(exc.partial)} points) saved to {output}")
-        raise Failure(f"{label} failed: {exc}; nothing was saved")
+            raise Failure(f"{label} failed: {short_message(exc)}; partial result ({len(exc.partial)} points) saved "
+                          f"to {output}")
+        raise Failure(f"{label} failed: {short_message(exc)}; nothing was saved")
     save_partial(branch, output)
     if branch.termination is Termination.USER_STOP:
         raise Interrupted(f"{label} interrupted by signal {stop.signal}; partial result ({len(branch)} points) "

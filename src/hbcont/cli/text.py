@@ -1,6 +1,41 @@
 """Plain-text summaries of branches for the terminal (``hbcont info``, the lines after a run)."""
 from __future__ import annotations
 
+import logging
+
+#: a message longer than this is cut at a clause boundary on stderr; the whole text goes to the log (-v)
+MESSAGE_CHARS = 240
+log = logging.getLogger("hbcont.cli")
+
+
+def short_message(message: str, limit: int = MESSAGE_CHARS) -> str:
+    """``message`` cut to its first clauses (``"; "``-separated) within ``limit`` characters.
+
+    A cut message ends with a pointer to ``-v``, and the whole message is logged (INFO), so
+    that ``-v`` shows it; a message within the limit is returned as it is.
+
+    Parameters
+    ----------
+    message : str
+    limit : int
+        Characters kept at most (default :data:`MESSAGE_CHARS`), the first clause always.
+
+    Returns
+    -------
+    str
+    """
+    message = " ".join(str(message).split())
+    if len(message) <= limit:
+        return message
+    clauses = message.split("; ")
+    kept = clauses[0]
+    for c in clauses[1:]:
+        if len(kept) + 2 + len(c) > limit:
+            break
+        kept += "; " + c
+    log.info("the whole message: %s", message)
+    return kept + " [...; the whole message with -v]"
+
 
 def one_line(b, output):
     """The one-line report printed after a run: kind, name, points, folds, jumps, termination, file.
