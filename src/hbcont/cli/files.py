@@ -1,13 +1,15 @@
 """The commands that read and write files: study, info, plot."""
 from __future__ import annotations
 
+import contextlib
 import json
 import time
 from pathlib import Path
 
 from ..errors import InputError
+from .cluster import dask_client
 from .runtime import atomic_savefig, check_output, Failure, Interrupted, UsageError
-from .text import text_summary
+from .text import short_message, text_summary
 
 
 def cmd_study(args, stop):
@@ -31,13 +33,18 @@ def cmd_study(args, stop):
                        output)
             saved["t"] = time.monotonic()
 
-    res = study(spec, workers=args.workers, should_stop=stop, resume=resume, on_case=on_case)
+    if args.scheduler and args.workers:
+        raise UsageError("--workers sets the local process pool; with --scheduler the cluster has its workers")
+    with contextlib.ExitStack() as stack:
+        client = stack.enter_context(dask_client(args.scheduler)) if args.scheduler else None
+        res = study(spec, workers=args.workers, client=client, should_stop=stop, resume=resume, on_case=on_case,
+                    progress=args.progress)
     save_study(res, output)
     n = len(spec.cases)
     print(f"study {args.study}: {len(res.done)} of {n} cases done, {len(res.failed)} failed, "
           f"{len(res.missing)} not run -> {output}")
     for name in res.failed:
-        print(f"  {name}: failed: {res.cases[name].error}")
+        print(f"  {name}: failed: {short_message(res.cases[name].error)}")
     if res.interrupted:
         raise Interrupted(f"study interrupted by signal {stop.signal}; {len(res.cases)} of {n} cases saved to "
                            f"{output}; continue with: hbcont study {args.study} -o {output} --resume")
@@ -124,3 +131,21 @@ def study_branches(path) -> dict:
     return out
 
 
+
+
+def cmd_export(args, stop):
+    """``hbcont export FILE --csv DIR``: every branch (of every case of a study file) as CSV files."""
+    from ..io.csv_export import export_csv
+    from ..io.hdf5 import load_all
+    if Path(args.csv).exists() and not Path(args.csv).is_dir():
+        raise UsageError(f"--csv {args.csv}: exists and is not a folder")
+    branches = load_all(args.file) or study_branches(args.file)
+    if not branches:
+        raise InputError("file", args.file, "holds no branches to export")
+    try:
+        written = export_csv(branches, args.csv)
+    except ValueError as exc:
+        raise InputError("file", args.file, str(exc)) from None
+    print(f"wrote {len(written)} CSV files to {args.csv} ({len(branches)} branches)")
+    for p in written:
+        print(f"  {p.name}")
