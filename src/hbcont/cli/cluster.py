@@ -5,6 +5,7 @@ Dask is optional (``pip install "hbcont[dask]"``) and imported only here, only w
 from __future__ import annotations
 
 import contextlib
+import logging
 
 from .runtime import UsageError
 
@@ -42,13 +43,14 @@ def dask_client(address: str):
     UsageError
         Dask is not installed, ``local:N`` is malformed, or the scheduler cannot be reached.
     """
+    n = _local_workers(address) if address.startswith("local:") else None   # before the slow import
     try:
         from dask.distributed import Client, LocalCluster
     except ImportError:
         raise UsageError('--scheduler needs Dask: pip install "hbcont[dask]" (dask and distributed)') from None
-    if address.startswith("local:"):
-        n = _local_workers(address)
-        with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
+    if n is not None:
+        with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+                          silence_logs=logging.ERROR) as cluster, \
                 Client(cluster) as client:
             yield client
         return
