@@ -80,14 +80,15 @@ def cmd_info(args, stop):
 
 
 def cmd_plot(args, stop):
-    """``hbcont plot FILE -o FIG``: plot the branches of a file (or of every case of a study file)."""
+    """``hbcont plot FILE -o FIG``: the branches of a file; a study file's cases; fold curves in (Omega, param)."""
     from ..io.hdf5 import load_all
-    from ..plotting import plot_branches
+    from ..plotting import plot_branches, plot_fold_curves, plot_study
     import matplotlib
     matplotlib.use("Agg")
     check_output(args.output, (".png", ".pdf", ".svg"))
     branches = load_all(args.file)
-    if not branches:
+    study = not branches
+    if study:
         branches = study_branches(args.file)
     if not branches:
         raise InputError("file", args.file, "holds no branches to plot")
@@ -96,12 +97,27 @@ def cmd_plot(args, stop):
         if missing:
             raise InputError("--branch", missing[0], f"the file holds branches {list(branches)}")
         branches = {n: branches[n] for n in args.branch}
+    quantities = args.quantity or ["amplitude"]
+    title = Path(args.file).name
     try:
-        fig, _ = plot_branches(branches, args.quantity, db=args.db, title=Path(args.file).name)
+        if all(b.kind == "fold-curve" for b in branches.values()) and not args.quantity:
+            fig, _ = plot_fold_curves(branches, title=f"{title}: folds in (Omega, parameter), cusps marked")
+        elif study:
+            fig, _ = plot_study(_one_per_case(branches), quantities, db=args.db, zoom=args.zoom, title=title)
+        else:
+            fig, _ = plot_branches(branches, quantities, db=args.db, zoom=args.zoom, title=title)
     except ValueError as exc:
-        raise InputError("--quantity", args.quantity, str(exc)) from None
+        raise InputError("--quantity", ",".join(quantities), str(exc)) from None
     atomic_savefig(fig, Path(args.output))
     print(f"wrote {args.output}")
+
+
+def _one_per_case(branches: dict) -> dict:
+    """Study branches labelled by their case alone when every case has one branch."""
+    cases = [label.rsplit(" ", 1)[0] for label in branches]
+    if len(set(cases)) == len(cases):
+        return dict(zip(cases, branches.values()))
+    return branches
 
 
 def study_branches(path) -> dict:

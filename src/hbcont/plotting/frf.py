@@ -1,89 +1,39 @@
-"""Response and power-flow spectra of branches.
+"""Response and power-flow spectra of one branch against Omega.
 
-Every function takes branches (and an optional ``ax``), never opens files,
-and returns ``(fig, ax)``.  Stable parts are drawn solid and unstable parts
-dashed when a branch carries ``stable``; without stability information the
-segments between folds alternate solid/dashed.  Folds are marked with
-triangles, sweep jumps with arrows.
+:func:`plot_branch` takes a branch (and an optional ``ax``), never opens files, and returns
+``(fig, ax)``.  The style follows the branch's kind and the marks of :mod:`hbcont.plotting.marks`:
+a continuation (or any branch of solutions) is drawn stable solid and unstable dashed (without
+stability information the segments between folds alternate), its folds and bifurcations
+marked; a sweep as its points with arrows at its jumps; a ramp as a thin dotted envelope; a
+time-domain steady state as a star.  Labels and units come from the model
+(:mod:`hbcont.plotting.labels`).
 """
 from __future__ import annotations
 
 import numpy as np
 
-DB_REF_W = 1e-12  # the paper's dB reference for power, 1e-12 W
-
-QUANTITIES = {
-    "amplitude": ("amplitude", r"$\Delta_1 = |\delta_1| / a$"),
-    "peak": ("peak", r"max $|\delta| / a$"),
-    "E_k": ("E_k", r"$E_k$ (eq. 53b)"),
-    "P_in": ("P_in", r"$\langle P_{in} \rangle$"),
-    "P_a": ("P_a", r"$\langle P_a \rangle$"),
-}
-_POWER = ("P_in", "P_a")
-_MDOF_LABELS = {"amplitude": "first-harmonic amplitude of the element coordinate",
-                "peak": "max |element coordinate|"}
-
-
-def values(branch, quantity: str, db: bool = False) -> tuple[np.ndarray, str]:
-    """The plotted values and axis label of ``quantity``.
-
-    Parameters
-    ----------
-    branch : Branch
-    quantity : str
-        ``"amplitude"``, ``"peak"``, ``"E_k"``, ``"P_in"`` or ``"P_a"`` (:data:`QUANTITIES`).
-    db : bool
-        Decibels: powers in dB re 1e-12 W (scaled by ``attrs["power_scale"]``),
-        amplitude and peak 20 log10, E_k 10 log10.
-
-    Returns
-    -------
-    (y, label)
-        The values (n,) and the axis label.
-
-    Raises
-    ------
-    ValueError
-        For an unknown quantity, or one the branch does not store.
-    """
-    if quantity not in QUANTITIES:
-        raise ValueError(f"quantity: {quantity!r} is not allowed; use one of {list(QUANTITIES)}")
-    key, label = QUANTITIES[quantity]
-    if branch.attrs.get("model", "ship") != "ship" and quantity in _MDOF_LABELS:
-        label = _MDOF_LABELS[quantity]   # Duffing, 2-DOF: the element coordinate itself, not delta / a
-    y = getattr(branch, key)
-    if y is None:
-        raise ValueError(f"quantity: {quantity!r} is not stored in branch {branch.name!r}")
-    y = np.asarray(y, dtype=float)
-    if db:
-        if quantity in _POWER:
-            scale = float(branch.attrs.get("power_scale", 1.0))
-            with np.errstate(divide="ignore", invalid="ignore"):
-                y = 10.0 * np.log10(np.abs(y) * scale / DB_REF_W)
-            label = label + r" [dB re $10^{-12}$ W]"
-        else:
-            with np.errstate(divide="ignore"):
-                y = 20.0 * np.log10(np.abs(y)) if quantity in ("amplitude", "peak") else 10.0 * np.log10(np.abs(y))
-            label = label + " [dB]"
-    return y, label
+from .labels import DB_REF_W, QUANTITIES, frequency_label, values  # noqa: F401  (DB_REF_W, QUANTITIES re-exported)
+from .marks import BIFURCATION_MARKERS, FOLD_MARKER, RAMP_STYLES, SWEEP_STYLES, TIMESIM_MARKER
 
 
 def values_at_folds(branch, quantity, db):
-    """The amplitudes of the located folds (20 log10 of them with ``db``).
+    """The values of ``quantity`` at the located folds (the stored fold amplitudes for ``"amplitude"``).
 
     Parameters
     ----------
     branch : Branch
     quantity : str
-        Unused: the fold table stores amplitudes only.
     db : bool
 
     Returns
     -------
     array
     """
-    y = np.asarray(branch.folds.amplitude, dtype=float)
-    return 20.0 * np.log10(y) if db else y
+    if quantity == "amplitude":
+        y = np.asarray(branch.folds.amplitude, dtype=float)
+        return 20.0 * np.log10(y) if db else y
+    y, _ = values(branch, quantity, db)
+    return y[np.clip(np.asarray(branch.folds.index, dtype=int), 0, len(y) - 1)]
 
 
 def _segments(branch):
@@ -110,18 +60,40 @@ def _piece_segments(branch, lo, hi):
     return [(max(a - 1, 0), b, i % 2 == 0) for i, (a, b) in enumerate(zip(edges[:-1], edges[1:]))]
 
 
-#: markers of the stability changes other than folds (folds are open triangles)
-BIFURCATION_MARKERS = {"period-doubling": "s", "neimark-sacker": "D", "branch-point": "o"}
+
+def _solution_lines(ax, branch, w, y, color, label, line_kw):
+    """Stable segments solid, unstable dashed (one legend entry for the branch)."""
+    styles = (line_kw.pop("linestyle", line_kw.pop("ls", "-")), line_kw.pop("unstable_linestyle", "--"))
+    first = True
+    for a, b, solid in _segments(branch):
+        ax.plot(w[a:b], y[a:b], linestyle=styles[0] if solid else styles[1], color=color,
+                label=label if first else None, **line_kw)
+        first = False
+
+
+def _special_points(ax, branch, quantity, db, w, y, color, mark_folds):
+    """Folds (open circles) and the other bifurcations (their markers) at their points."""
+    if mark_folds and len(branch.folds):
+        ax.plot(branch.folds.omega, values_at_folds(branch, quantity, db), FOLD_MARKER, color=color, ms=5,
+                mfc="white", mew=1.2, zorder=3)
+    for kind, marker in BIFURCATION_MARKERS.items():
+        rows = [r for r in branch.bifurcations.rows() if r["kind"] == kind]
+        if rows:
+            bi = np.clip(np.array([int(r["index"]) for r in rows]), 0, len(w) - 1)
+            ax.plot(w[bi], y[bi], marker, color=color, ms=6, mfc="none", mew=1.5, zorder=3)
+
+
+def _jump_arrows(ax, branch, w, y, color):
+    for row in branch.jumps.rows():
+        i = int(row["index"])
+        if 0 < i < len(w):
+            ax.annotate("", xy=(w[i], y[i]), xytext=(w[i - 1], y[i - 1]),
+                        arrowprops=dict(arrowstyle="-|>", color=color, lw=1.2, mutation_scale=10))
 
 
 def plot_branch(branch, quantity: str = "amplitude", *, db: bool = False, ax=None, label=None, color=None,
-                log=None, mark_folds: bool = True, label_bifurcations: bool = True, **line_kw):
-    """Plot one branch against Omega.
-
-    Stable segments (or, without stability, every other segment between folds)
-    are drawn with ``linestyle``, the others with ``unstable_linestyle``; folds
-    are open triangles, other bifurcations the markers of
-    :data:`BIFURCATION_MARKERS`, sweep jumps arrows.
+                log=None, mark_folds: bool = True, label_bifurcations: bool = False, **line_kw):
+    """Plot one branch against Omega, in the style of its kind (see the module docstring).
 
     Parameters
     ----------
@@ -129,20 +101,20 @@ def plot_branch(branch, quantity: str = "amplitude", *, db: bool = False, ax=Non
     quantity : str
         ``"amplitude"``, ``"peak"``, ``"E_k"``, ``"P_in"`` or ``"P_a"`` (:data:`QUANTITIES`).
     db : bool
-        Decibels: powers in dB re 1e-12 W (scaled by ``attrs["power_scale"]``),
-        amplitude and peak 20 log10, E_k 10 log10.
+        Decibels: the ship's powers in dB re 1e-12 W, amplitude and peak 20 log10, E_k 10 log10
+        (:func:`~hbcont.plotting.labels.values`).
     ax : matplotlib Axes, optional
         Draw into it (default: a new figure).
     label : str, optional
-        Legend label (default the branch name).
+        Legend label of the branch (default the branch name).
     color : optional
-        Line colour (default the next colour of the axes).
+        Colour (default the next colour of the axes; sweeps and ramps have their own).
     log : bool, optional
         Logarithmic y axis (default: for positive non-dB values).
     mark_folds : bool
         Draw the folds (default True).
     label_bifurcations : bool
-        Put the bifurcation kinds in the legend (default True).
+        Kept for compatibility: the marks are explained by :func:`hbcont.plotting.marks.mark_legend`.
     **line_kw
         ``linestyle`` (default solid), ``unstable_linestyle`` (default dashed)
         and further keywords of ``Axes.plot``.
@@ -153,100 +125,34 @@ def plot_branch(branch, quantity: str = "amplitude", *, db: bool = False, ax=Non
     """
     import matplotlib.pyplot as plt
 
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(7, 4.2))
-    else:
-        fig = ax.figure
+    fig, ax = (plt.subplots(figsize=(7, 4.2)) if ax is None else (ax.figure, ax))
     y, ylabel = values(branch, quantity, db)
     w = np.asarray(branch.omega)
-    color = color or ax._get_lines.get_next_color()
-    styles = (line_kw.pop("linestyle", line_kw.pop("ls", "-")), line_kw.pop("unstable_linestyle", "--"))
-    first = True
-    for a, b, solid in _segments(branch):
-        ax.plot(w[a:b], y[a:b], linestyle=styles[0] if solid else styles[1], color=color,
-                label=(label or branch.name) if first else None, **line_kw)
-        first = False
-    if mark_folds and len(branch.folds):
-        fi = np.clip(np.asarray(branch.folds.index, dtype=int), 0, len(w) - 1)
-        fy = values_at_folds(branch, quantity, db) if quantity == "amplitude" else y[fi]
-        ax.plot(branch.folds.omega, fy, "v", color=color, ms=6, mfc="white", label=None)
-    for kind, marker in BIFURCATION_MARKERS.items():
-        rows = [r for r in branch.bifurcations.rows() if r["kind"] == kind]
-        if rows:
-            bi = np.clip(np.array([int(r["index"]) for r in rows]), 0, len(w) - 1)
-            ax.plot(w[bi], y[bi], marker, color=color, ms=7, mfc="none", mew=1.5,
-                    label=f"{kind}" if label_bifurcations else None)
-    for row in branch.jumps.rows():
-        i = int(row["index"])
-        ax.annotate("", xy=(w[i], y[i]), xytext=(w[i - 1], y[i - 1]),
-                    arrowprops=dict(arrowstyle="->", color=color, lw=1.2))
+    label = label or branch.name
+    if branch.kind in SWEEP_STYLES:
+        marker, default, _ = SWEEP_STYLES[branch.kind]
+        color = color or default
+        ax.plot(w, y, marker, ms=2.5, color=color, alpha=0.55, lw=0, label=label, zorder=1.5)
+    elif branch.kind in RAMP_STYLES:
+        color = color or RAMP_STYLES[branch.kind][0]
+        ax.plot(w, y, ":", color=color, lw=line_kw.get("lw", 1.0), label=label)
+    elif branch.kind == "timesim":
+        color = color or ax._get_lines.get_next_color()
+        ax.plot(w, y, TIMESIM_MARKER, color=color, ms=9, label=label)
+    else:
+        color = color or ax._get_lines.get_next_color()
+        _solution_lines(ax, branch, w, y, color, label, dict(line_kw))
+        _special_points(ax, branch, quantity, db, w, y, color, mark_folds)
+    _jump_arrows(ax, branch, w, y, color)
     if log is None:
-        log = not db and quantity in ("amplitude", "peak", "E_k", "P_in", "P_a")
-    if log and np.all(np.asarray(y)[np.isfinite(y)] > 0):
+        log = not db
+    finite = np.asarray(y)[np.isfinite(y)]
+    if log and finite.size and np.all(finite > 0):
         ax.set_yscale("log")
-    ax.set_xlabel(r"$\Omega = \omega_e / \Omega_0$")
+    ax.set_xlabel(frequency_label(branch))
     ax.set_ylabel(ylabel)
-    ax.grid(True, which="both", alpha=0.3)
+    ax.grid(True, which="major", alpha=0.3)
     return fig, ax
 
 
-def plot_branches(branches, quantity: str = "amplitude", *, db: bool = False, ax=None, title=None, **kw):
-    """Overlay several branches (a legend when there are two or more).
-
-    Parameters
-    ----------
-    branches : list or dict of Branch
-    quantity : str
-        ``"amplitude"``, ``"peak"``, ``"E_k"``, ``"P_in"`` or ``"P_a"`` (:data:`QUANTITIES`).
-    db : bool
-        Decibels: powers in dB re 1e-12 W (scaled by ``attrs["power_scale"]``),
-        amplitude and peak 20 log10, E_k 10 log10.
-    ax : matplotlib Axes, optional
-        Draw into it (default: a new figure).
-    title : str, optional
-    **kw
-        Keywords of :func:`plot_branch`.
-
-    Returns
-    -------
-    (fig, ax)
-    """
-    items = list(branches.values()) if isinstance(branches, dict) else list(branches)
-    fig = None
-    for b in items:
-        fig, ax = plot_branch(b, quantity, db=db, ax=ax, **kw)
-    if title:
-        ax.set_title(title)
-    if len(items) > 1:
-        ax.legend(fontsize=8)
-    return fig, ax
-
-
-def plot_overview(branches, *, db: bool = True, title=None):
-    """2x2 panel of amplitude, E_k, <P_in> and <P_a> against Omega.
-
-    Parameters
-    ----------
-    branches : list or dict of Branch
-    db : bool
-        Powers in dB re 1e-12 W (default True).
-    title : str, optional
-
-    Returns
-    -------
-    (fig, axes)
-    """
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(2, 2, figsize=(11, 7.5), sharex=True)
-    items = list(branches.values()) if isinstance(branches, dict) else list(branches)
-    for ax, q in zip(axes.flat, ("amplitude", "E_k", "P_in", "P_a")):
-        for b in items:
-            if getattr(b, q) is not None:
-                plot_branch(b, q, db=db and q in _POWER, ax=ax)
-        ax.set_title(q, fontsize=9)
-    axes.flat[0].legend(fontsize=8)
-    if title:
-        fig.suptitle(title)
-    fig.tight_layout()
-    return fig, axes
+__all__ = ["plot_branch", "values", "values_at_folds", "BIFURCATION_MARKERS", "QUANTITIES", "DB_REF_W"]
