@@ -250,13 +250,28 @@ def test_mdof_labels_are_nondimensional_and_no_empty_or_noise_panel():
     plt.close(fig)
 
 
-def test_zoom_panels_one_per_jump_region(duffing_branch):
-    fig, mains = plot_branches([duffing_branch], ["amplitude", "P_in"], zoom=True)
+def test_zoom_panels_one_per_jump_region():
+    b = hbcont.trace(TWO_DOF, harmonics=3)                               # two narrow jump regions
+    fig, mains = plot_branches([b], ["amplitude", "P_in"], zoom=True)
     assert len(mains) == 2
     zooms = [a for a in fig.axes if a not in mains]
-    assert len(zooms) == 2 * len(duffing_branch.jump_regions())
+    regions = b.jump_regions()
+    assert len(regions) == 2 and len(zooms) == 2 * len(regions)
+    for k, (lo, hi) in enumerate(regions):
+        assert zooms[k].get_xlim()[0] < lo and zooms[k].get_xlim()[1] > hi
+    plt.close(fig)
+
+
+def test_no_zoom_on_a_region_wider_than_half_the_window(duffing_branch):
+    """Duffing's jump region (1.33..2.65 of 0.5..3) widened fills the window: a zoom would show
+    nothing the main panel does not, so none is drawn."""
+    from hbcont.plotting.figures import ZOOM_MAX_WIDTH, zoom_regions
+
     (lo, hi), = duffing_branch.jump_regions()
-    assert zooms[0].get_xlim()[0] < lo and zooms[0].get_xlim()[1] > hi
+    assert hi - lo > ZOOM_MAX_WIDTH * (duffing_branch.omega.max() - duffing_branch.omega.min())
+    assert zoom_regions([duffing_branch]) == []
+    fig, mains = plot_branches([duffing_branch], ["amplitude", "P_in"], zoom=True)
+    assert len(fig.axes) == len(mains) == 2
     plt.close(fig)
 
 

@@ -20,6 +20,8 @@ MAX_ZOOMS = 4
 ZOOM_MARGIN = 0.6
 #: a jump region narrower than this fraction of the frequency window is widened to it
 ZOOM_MIN_WIDTH = 0.01
+#: a zoom wider than this fraction of the window shows nothing the main panel does not: none is drawn
+ZOOM_MAX_WIDTH = 0.5
 
 
 def _items(branches) -> list:
@@ -83,7 +85,8 @@ def zoom_regions(branches, limit: int = MAX_ZOOMS) -> list:
     -------
     list of (float, float)
         Each region widened by :data:`ZOOM_MARGIN` of its width on each side (at least
-        :data:`ZOOM_MIN_WIDTH` of the window).
+        :data:`ZOOM_MIN_WIDTH` of the window); regions wider than :data:`ZOOM_MAX_WIDTH` of the
+        window are left out.
     """
     spans = []
     for b in branches:
@@ -102,7 +105,8 @@ def zoom_regions(branches, limit: int = MAX_ZOOMS) -> list:
             merged[-1] = (merged[-1][0], max(merged[-1][1], c))
         else:
             merged.append((a, c))
-    widest = sorted(merged, key=lambda r: r[1] - r[0], reverse=True)[:limit]
+    useful = [r for r in merged if r[1] - r[0] <= ZOOM_MAX_WIDTH * (hi - lo)]
+    widest = sorted(useful, key=lambda r: r[1] - r[0], reverse=True)[:limit]
     return sorted(widest)
 
 
