@@ -22,6 +22,8 @@ from .analyses.fold_curves import fold_curves  # noqa: E402
 from .analyses.point import solve  # noqa: E402
 from .analyses.resume import resume  # noqa: E402
 from .analyses.sweep import sweep  # noqa: E402
+from .analyses.landings import landings  # noqa: E402
+from .analyses.period_branches import period_branches  # noqa: E402
 from .analyses.switch import switch  # noqa: E402
 from .analyses.timesim import ramp, timesim  # noqa: E402
 from .analyses.trace import trace  # noqa: E402
@@ -229,4 +231,4 @@ def load_all(path):
 
 
 __all__ = ["Branch", "Table", "Config", "load_config", "ConvergenceError", "InputError", "Termination", "System",
-           "build_model", "build_system", "compare", "switch", "fold_curves", "ramp", "timesim", "resume", "solve", "sweep", "trace", "save", "load", "load_all", "study", "save_study", "load_study", "__version__"]
+           "build_model", "build_system", "compare", "switch", "landings", "period_branches", "fold_curves", "ramp", "timesim", "resume", "solve", "sweep", "trace", "save", "load", "load_all", "study", "save_study", "load_study", "__version__"]

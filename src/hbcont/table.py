@@ -1,7 +1,7 @@
 """A table of special points: named columns of equal length (``branch.folds.omega``).
 
 :class:`Table` holds the special-point tables of a :class:`~hbcont.branch.Branch`
-(folds, bifurcations, jumps, cusps) and the jump tables of sweeps and ramps; the
+(folds, bifurcations, jumps, cusps, landings) and the jump tables of sweeps and ramps; the
 empty tables here give each kind its columns (``docs/hdf5.md`` section 6).
 """
 from __future__ import annotations
@@ -100,6 +100,18 @@ def _jumps_empty():
     """No jumps: the columns of ``Branch.jumps`` (sweeps)."""
     return Table.empty("omega_before", "omega_after", "amplitude_before", "amplitude_after",
                        "index", "cause", dtypes={"index": int, "cause": object})
+
+
+def _landings_empty():
+    """No landings: the columns of ``Branch.landings`` (:mod:`hbcont.analyses.landings`)."""
+    return Table.empty("omega", "from_kind", "period", "kind", "amplitude", "peak", "E_k", "P_in", "branch",
+                       "index", "branch_index", "omega_landed",
+                       dtypes={"from_kind": object, "period": int, "kind": object, "branch": object, "index": int,
+                               "branch_index": int})
+
+
+#: the special-point tables of a branch, in storage order
+TABLES = ("folds", "bifurcations", "jumps", "cusps", "landings")
 
 
 def _cat(t1, t2, shift):

@@ -27,6 +27,11 @@ def cmd_trace(args, stop):
         return
     if not args.config or not args.output:
         raise UsageError("trace needs CONFIG and -o OUT.h5, or --resume FILE (see `hbcont trace --help`)")
+    if args.period and args.period > 1:
+        from .orbits import cmd_trace_period
+        return cmd_trace_period(args, stop)
+    if args.scan is not None:
+        raise UsageError("--scan goes with --period N > 1")
     check_output(args.output)
     api.load_config(args.config)  # validate before anything else
     b = run_branch(lambda st: api.trace(args.config, harmonics=args.harmonics, period=args.period,
@@ -93,6 +98,9 @@ def cmd_compare(args, stop):
     branches = api.compare(args.config, step=args.step, harmonics=args.harmonics, period=args.period,
                            omega_min=args.omega_min, omega_max=args.omega_max, name=args.name or "continuation",
                            raise_on_failure=False, should_stop=stop)
+    if args.landings:
+        landed = api.landings(branch=branches["continuation"], should_stop=stop)
+        branches.update({b.name: b for b in landed[1:]})
     save(list(branches.values()), args.output, append=True)
     cont = branches["continuation"]
     print(f"compare: continuation {len(cont)} points, {len(cont.folds)} folds; saved to {args.output}")
@@ -101,6 +109,8 @@ def cmd_compare(args, stop):
             where = "inside the step" if j["within_step"] else f"{j['fold_distance']:.3g} outside the step"
             print(f"  {key} jump between Omega = {j['omega_before']:.6g} and {j['omega_after']:.6g}: "
                   f"nearest fold {j['nearest_fold']:.8g} ({where})")
+    for line in cont.attrs.get("landings", []):
+        print(f"  {line}")
     if args.figure:
         import matplotlib
         matplotlib.use("Agg")

@@ -66,6 +66,8 @@ def _continuation_commands(sub):
     t.add_argument("--no-stability", action="store_true", help="skip stability")
     t.add_argument("--direction", choices=("up", "down"), default="up", help="start at omega_min (up) or omega_max")
     t.add_argument("--resume", metavar="FILE", help="continue the stored branch of FILE from its last point")
+    t.add_argument("--scan", type=int, metavar="K", help="with --period N > 1: start-scan frequencies "
+                   "(default SeedOptions.scan_points; 0: seed from period doublings and landings only)")
     t.add_argument("--isolas", action="store_true",
                    help="also search for isolated closed branches (one amplitude scan per frequency, slower)")
 
@@ -74,11 +76,24 @@ def _continuation_commands(sub):
     c.add_argument("--step", type=_positive_float, help="sweep step (default analysis.sweep_step)")
     c.add_argument("--figure", help="also write the comparison figure (PNG/PDF/SVG)")
     c.add_argument("--quantity", choices=QUANTITIES, default="amplitude")
+    c.add_argument("--landings", action="store_true",
+                   help="also integrate from every fold, NS and PD point to where the response lands")
 
     s = sub.add_parser("sweep", help="naive up or down frequency sweep (the paper's method)")
     _common(s)
     s.add_argument("--direction", choices=("up", "down"), required=True)
     s.add_argument("--step", type=_positive_float, help="frequency step (default analysis.sweep_step)")
+
+    la = sub.add_parser("landings", help="where the response goes from each fold, NS and PD point (time domain)")
+    _common(la)
+    la.add_argument("--no-seed", action="store_true", help="do not trace the branches the landings reach")
+
+    sw = sub.add_parser("switch", help="the branch born at a branch point or period doubling of a stored branch")
+    sw.add_argument("file", help="HDF5 file with the traced branch")
+    sw.add_argument("--branch", help="branch name (default: the file's only branch)")
+    sw.add_argument("--at", type=int, required=True, help="point index of the branch point or period doubling")
+    sw.add_argument("-o", "--output", required=True, help="output HDF5 file (appended to)")
+    sw.add_argument("--name", help="name of the new branch")
 
     f = sub.add_parser("folds", help="continue the folds in (Omega, PARAM) and locate the cusps")
     f.add_argument("config", help="TOML config file")

@@ -1,6 +1,8 @@
 """Plain-text summaries of branches for the terminal (``hbcont info``, the lines after a run)."""
 from __future__ import annotations
 
+from ..analyses.landings import describe
+
 
 def one_line(b, output):
     """The one-line report printed after a run: kind, name, points, folds, jumps, termination, file.
@@ -38,6 +40,8 @@ def text_summary(s: dict, indent=""):
     str
     """
     law = f"p = {s['p']}, q = {s['q']}, " if s.get("p") is not None else ""
+    if int(s.get("period") or 1) > 1:
+        law = f"period {s['period']} (harmonics of Omega/{s['period']}), " + law
     lines = [f"{indent}branch '{s['name']}' ({s['kind']}): {s['points']} points, Omega "
              f"{s['omega_range'][0]:.4g}..{s['omega_range'][1]:.4g}, H = {s.get('harmonics')}, "
              f"{law}{s.get('termination')}" if s["points"] else
@@ -62,6 +66,14 @@ def text_summary(s: dict, indent=""):
     for c in s.get("cusps", []):
         lines.append(f"{indent}  cusp at {s.get('param')} = {c['param_value']:.10g}, Omega = {c['omega']:.10g} "
                      f"({c['status']})")
+    for seed in s.get("seeds", []):
+        lines.append(f"{indent}  seeded by the {seed}")
+    if s.get("switched_from"):
+        w = s["switched_from"]
+        lines.append(f"{indent}  switched from the {w['kind']} at Omega = {w['omega']:.10g} of {w['branch']} "
+                     f"(point {w['index']})")
+    for row in s.get("landings", []):
+        lines.append(f"{indent}  {describe(row)}")
     for seg in s.get("segments", []):
         lines.append(f"{indent}  {'stable  ' if seg['stable'] else 'unstable'} Omega {seg['omega_start']:.8g} -> "
                      f"{seg['omega_end']:.8g} ({seg['points']} points)")

@@ -20,10 +20,9 @@ import numpy as np
 from .._version import __version__
 from ..branch import POINT_ARRAYS, Branch, validate_name
 from ..errors import FileFormatError, InputError
-from ..table import Table
+from ..table import TABLES as _TABLES, Table
 
 SCHEMA_VERSION = 1
-_TABLES = ("folds", "bifurcations", "jumps", "cusps")
 _STR = h5py.string_dtype()
 
 

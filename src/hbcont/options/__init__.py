@@ -15,17 +15,20 @@ module             options
 ``stability``      :class:`StabilityOptions`, :class:`ShootingOptions`
 ``timedomain``     :class:`SteadyStateOptions`, :class:`RampOptions`
 ``postprocess``    :class:`AttractorOptions`
+``landing``        :class:`LandingOptions`, :class:`SeedOptions`
 =================  =====================================================
 """
 from .base import IMPLICIT, METHODS, _Options, check_integrator
 from .continuation import (ContinuationOptions, FoldCurveOptions, NewtonOptions, PieceOptions, SweepOptions,
                            SwitchOptions)
 from .hb import QUADRATURES, HBOptions
+from .landing import LANDING_KINDS, LandingOptions, SeedOptions
 from .postprocess import AttractorOptions
 from .stability import FD_SCHEMES, MONODROMY, ShootingOptions, StabilityOptions
 from .timedomain import RampOptions, SteadyStateOptions
 
 __all__ = ["NewtonOptions", "SweepOptions", "ContinuationOptions", "PieceOptions", "FoldCurveOptions", "SwitchOptions",
            "HBOptions", "StabilityOptions", "ShootingOptions", "SteadyStateOptions", "RampOptions", "AttractorOptions",
+           "LandingOptions", "SeedOptions", "LANDING_KINDS",
            "QUADRATURES", "MONODROMY", "FD_SCHEMES", "METHODS",
            "IMPLICIT", "check_integrator", "_Options"]
