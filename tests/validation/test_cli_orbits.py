@@ -43,6 +43,8 @@ def runs(tmp_path_factory):
         "switch-at-not-an-integer": (["switch", str(traced), "--at", "1.5", "-o", str(root / "f.h5")], "--at"),
         "landings-without-output": (["landings", d], "-o"),
         "landings": (["landings", d, "--harmonics", "1", "-o", str(root / "landed.h5")], None),
+        "compare": (["compare", d, "--harmonics", "1", "--step", "0.05", "--landings", "-o", str(root / "compared.h5"),
+                     "--figure", str(root / "compared.png")], None),
     }
     with ThreadPoolExecutor(max_workers=4) as ex:
         futures = {k: ex.submit(_run, argv, root) for k, (argv, _) in jobs.items()}
@@ -60,7 +62,7 @@ def test_bad_input_exits_2_with_one_line(runs, name):
     assert rc == 2, err
     lines = err.splitlines()
     assert len(lines) == 1 and must[name] in lines[0], err
-    assert sorted(p.name for p in root.glob("*.h5")) == ["landed.h5", "traced.h5"]      # nothing else written
+    assert sorted(p.name for p in root.glob("*.h5")) == ["compared.h5", "landed.h5", "traced.h5"]  # nothing else
 
 
 def test_landings_command_writes_the_table_and_info_prints_it(runs):
@@ -72,3 +74,12 @@ def test_landings_command_writes_the_table_and_info_prints_it(runs):
     assert list(landed.landings.kind) == ["period-1", "period-1"]
     rc, text, err = info
     assert rc == 0 and text.count("(fold) lands on a period-1 orbit") == 2
+
+
+def test_compare_with_landings_stores_them_and_draws_them(runs):
+    results, _, _, root = runs
+    rc, out, err = results["compare"]
+    assert rc == 0, err
+    assert out.count("lands on a period-1 orbit of continuation") == 2
+    cont = hbcont.load(root / "compared.h5", "continuation")
+    assert len(cont.landings) == 2 and (root / "compared.png").stat().st_size > 0

@@ -216,7 +216,8 @@ def describe(row: dict) -> str:
     """
     what = {"period-1": "a period-1 orbit", "period-n": f"a period-{row['period']} orbit",
             "quasi-periodic": "a quasi-periodic response", "not-settled": "no steady response"}[row["kind"]]
-    where = f" of {row['branch']} (point {row['branch_index']})" if row.get("branch") else ""
+    where = f" of {row['branch']} (point {row['branch_index']})" if row.get("branch") else \
+        " on no traced branch" if row["period"] else ""
     head = "jump" if row["from_kind"] == "fold" else "departure"
     return (f"{head} at Omega = {row['omega']:.6g} ({row['from_kind']}) lands on {what}{where}, "
             f"peak {row['peak']:.4g}, P_in {row['P_in']:.4g} (run at Omega = {row['omega_landed']:.6g})")

@@ -50,7 +50,33 @@ def plot_comparison(branches: dict, quantity: str = "amplitude", *, db: bool = F
             i = int(row["index"])
             ax.annotate("", xy=(w[i], y[i]), xytext=(w[i - 1], y[i - 1]),
                         arrowprops=dict(arrowstyle="-|>", color=color, lw=1.4, mutation_scale=12))
+    others = [b for key, b in branches.items() if key != "continuation" and not key.startswith("sweep")]
+    for b, color in zip(others, ("tab:purple", "tab:green", "tab:brown", "tab:cyan", "tab:olive", "tab:pink")):
+        plot_branch(b, quantity, db=db, ax=ax, color=color, label=b.name, lw=1.0)
+    if cont is not None and len(cont.landings):
+        _plot_landings(ax, cont, quantity, db)
     ax.legend(fontsize=8)
     if title:
         ax.set_title(title)
     return fig, ax
+
+
+def _plot_landings(ax, cont, quantity: str, db: bool):
+    """Each landing as a dotted line from its fold / NS / PD point to the attractor it reached (a ring)."""
+    from ..branch import Branch
+    from .frf import QUANTITIES
+
+    key = QUANTITIES[quantity][0]
+    if key not in cont.landings.columns:
+        return                                   # the table holds amplitude, peak, E_k and P_in
+    rows = list(cont.landings.rows())
+    landed = Branch(name="landings", kind="points", omega=np.array([r["omega_landed"] for r in rows]),
+                    coefficients=np.zeros((len(rows), 1)), arrays={key: cont.landings.columns[key]},
+                    attrs=cont.attrs)
+    y, _ = values(cont, quantity, db)
+    v, _ = values(landed, quantity, db)
+    for row, yl in zip(rows, v):
+        i = int(row["index"])
+        ax.plot([row["omega"], row["omega_landed"]], [y[i], yl], ":", color="tab:orange", lw=1.0)
+        ax.plot(row["omega_landed"], yl, "o", ms=5, mfc="none", color="tab:orange")
+    ax.plot([], [], "o:", mfc="none", color="tab:orange", label="landing (time domain)")
