@@ -5,6 +5,9 @@ equal ``data/<case>.h5`` to 1e-12 relative to the array's largest entry (multipl
 other complex arrays likewise; NaN padding must sit in the same places).  The references
 were written by ``generate.py`` from the library before the architecture change of
 issue 12, so this test is what proves that change left the results alone.
+
+Arrays added to every branch after the references were written (:data:`NEW_ARRAYS`) may be
+absent from them; every array a reference holds must still be there and equal.
 """
 from __future__ import annotations
 
@@ -19,6 +22,8 @@ from pathlib import Path
 DATA = Path(__file__).resolve().parent / "data"
 RTOL = 1e-12
 HEAVY = {"pq_p2_q0.5", "ship_q2_h1", "pq_p0.5_q0.5", "pq_p0.5_q2", "pq_p1_q0.5"}
+#: per-point arrays newer than the references: the peaks over the period (issue 19, docs/hdf5.md)
+NEW_ARRAYS = {"P_e_peak", "P_a_peak", "e_k_peak", "force_peak"}
 
 
 def assert_close(name, got, ref):
@@ -42,7 +47,9 @@ def compare_branch(where, got, ref):
     assert len(got) == len(ref), f"{where}: {len(got)} points, reference {len(ref)}"
     assert_close(f"{where}/omega", got.omega, ref.omega)
     assert_close(f"{where}/coefficients", got.coefficients, ref.coefficients)
-    assert set(got.arrays) == set(ref.arrays), f"{where}: arrays {sorted(got.arrays)} != {sorted(ref.arrays)}"
+    extra = set(got.arrays) - set(ref.arrays) - NEW_ARRAYS
+    assert set(ref.arrays) <= set(got.arrays) and not extra, \
+        f"{where}: arrays {sorted(got.arrays)} != {sorted(ref.arrays)} (+ new {sorted(NEW_ARRAYS)})"
     for k, v in ref.arrays.items():
         assert_close(f"{where}/{k}", got.arrays[k], v)
     for t in ("folds", "bifurcations", "jumps", "cusps"):

@@ -14,18 +14,18 @@ module             options
 ``hb``             :class:`HBOptions`
 ``stability``      :class:`StabilityOptions`, :class:`ShootingOptions`
 ``timedomain``     :class:`SteadyStateOptions`, :class:`RampOptions`
-``postprocess``    :class:`AttractorOptions`
+``postprocess``    :class:`AttractorOptions`, :class:`OrbitOptions`
 =================  =====================================================
 """
 from .base import IMPLICIT, METHODS, _Options, check_integrator
 from .continuation import (ContinuationOptions, FoldCurveOptions, NewtonOptions, PieceOptions, SweepOptions,
                            SwitchOptions)
 from .hb import QUADRATURES, HBOptions
-from .postprocess import AttractorOptions
+from .postprocess import AttractorOptions, OrbitOptions
 from .stability import FD_SCHEMES, MONODROMY, ShootingOptions, StabilityOptions
 from .timedomain import RampOptions, SteadyStateOptions
 
 __all__ = ["NewtonOptions", "SweepOptions", "ContinuationOptions", "PieceOptions", "FoldCurveOptions", "SwitchOptions",
            "HBOptions", "StabilityOptions", "ShootingOptions", "SteadyStateOptions", "RampOptions", "AttractorOptions",
-           "QUADRATURES", "MONODROMY", "FD_SCHEMES", "METHODS",
+           "OrbitOptions", "QUADRATURES", "MONODROMY", "FD_SCHEMES", "METHODS",
            "IMPLICIT", "check_integrator", "_Options"]

@@ -1,4 +1,4 @@
-"""Options of the post-processing: what a time-domain run's period-end states have settled on."""
+"""Options of the post-processing: what a time-domain run's period-end states have settled on; one orbit's sampling."""
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -56,4 +56,37 @@ class AttractorOptions(_Options):
         check("attractor.approach_ratio", self.approach_ratio, self.approach_ratio <= 1.0, "use a value <= 1")
 
 
-__all__ = ["AttractorOptions"]
+@dataclass(frozen=True)
+class OrbitOptions(_Options):
+    """Sampling of one orbit (:mod:`hbcont.postprocess.orbit`) and of the per-point peaks of a branch.
+
+    Attributes
+    ----------
+    time_samples : int
+        Equidistant samples of the orbit's (n-fold) period (default 512); raised to 4 (H + 1)
+        when that is more, so that the products of two signals (the powers, 2H harmonics) are
+        sampled exactly: their sample means are their exact time averages and the FFT of the
+        samples gives their exact harmonics.
+    hull_points : int
+        Equidistant positions x / L in [0, 1] of the input power density along the hull
+        (default 201; odd, so that Simpson's rule applies).
+    peak_samples_per_harmonic : int
+        Grid points per harmonic of the search for a maximum over the period, refined by Newton
+        (default 64, as ``HBOptions.peak_samples_per_harmonic``).
+    peak_newton_steps : int
+        Newton steps on du/dtheta = 0 from the best grid point (default 4).
+    """
+
+    time_samples: int = 512
+    hull_points: int = 201
+    peak_samples_per_harmonic: int = 64
+    peak_newton_steps: int = 4
+
+    def __post_init__(self):
+        for name, low in (("time_samples", 4), ("hull_points", 3), ("peak_samples_per_harmonic", 4),
+                          ("peak_newton_steps", 0)):
+            count(f"orbit.{name}", getattr(self, name), low)
+        check("orbit.hull_points", self.hull_points, self.hull_points % 2 == 1, "use an odd number (Simpson's rule)")
+
+
+__all__ = ["AttractorOptions", "OrbitOptions"]

@@ -24,6 +24,7 @@ import numpy as np
 
 from ..hb.signals import peak_values, time_average, time_average_batch
 from ..models.ship import ShipModel
+from .peaks import mdof_peaks, ship_peaks
 
 
 def ship_power_flow(model: ShipModel, Omega: float, delta: np.ndarray, force: np.ndarray) -> dict:
@@ -63,12 +64,12 @@ def ship_power_flow(model: ShipModel, Omega: float, delta: np.ndarray, force: np
     }
 
 
-def input_power_density(model: ShipModel, Omega: float, modal: np.ndarray, x_over_L) -> np.ndarray:
+def input_power_density(model: ShipModel, Omega: float, modal: np.ndarray, x_over_L, period: int = 1) -> np.ndarray:
     """Time-averaged input power per nondimensional length, <p_in(x)> of eq. (47).
 
-    ``<p_in> = 1/2 Re(f_xi(x) conj(i Omega w_1(x)))`` with the nondimensional
-    load of eq. (46a) and the first harmonic of the hull displacement.
-    Integrating over x-bar = x / a gives <P_in> (eq. 49).
+    ``<p_in> = 1/2 Re(f_xi(x) conj(i Omega w_n(x)))`` with the nondimensional
+    load of eq. (46a) and the harmonic n (at the wave's frequency Omega) of the hull
+    displacement.  Integrating over x-bar = x / a gives <P_in> (eq. 49).
 
     Parameters
     ----------
@@ -76,10 +77,12 @@ def input_power_density(model: ShipModel, Omega: float, modal: np.ndarray, x_ove
     Omega : float
         Nondimensional encounter frequency.
     modal : (H+1, n_modes) complex array
-        Modal harmonics q_nk (only k = 1 is used), e.g. from
+        Modal harmonics q_nk (only k = n is used), e.g. from
         :meth:`~hbcont.models.ship.ShipModel.modal_response`.
     x_over_L : float or array_like
         Positions x / L along the hull.
+    period : int
+        n of period-n orbits (default 1): the wave acts at harmonic n of Omega / n.
 
     Returns
     -------
@@ -87,7 +90,7 @@ def input_power_density(model: ShipModel, Omega: float, modal: np.ndarray, x_ove
         In units of M a Omega0^3 (power per unit of x / a).
     """
     f = model.wave_load_density(x_over_L, Omega)
-    w1 = model.hull_displacement(x_over_L, modal[1])
+    w1 = model.hull_displacement(x_over_L, modal[period])
     return 0.5 * np.real(f * np.conj(1j * Omega * w1))
 
 
@@ -154,7 +157,9 @@ def ship_observables(residual, lams, X) -> dict:
 
     Returns
     -------
-    dict of (n,) arrays: the keys of :func:`ship_power_flow_batch` and ``peak`` (max |Delta|).
+    dict of (n,) arrays: the keys of :func:`ship_power_flow_batch`, ``peak`` (max |Delta|) and the
+    peaks over the period of the instantaneous powers and force, ``P_e_peak``, ``P_a_peak``,
+    ``e_k_peak``, ``force_peak`` (:func:`hbcont.postprocess.peaks.ship_peaks`).
     """
     lams = np.asarray(lams, dtype=float)
     X = np.asarray(X, dtype=float).reshape(lams.size, residual.n_unknowns)
@@ -163,6 +168,7 @@ def ship_observables(residual, lams, X) -> dict:
     force = np.array([f for _, f in pairs]).reshape(lams.size, -1)
     out = ship_power_flow_batch(residual.model, lams, delta, force, residual.period)
     out["peak"] = peak_values(delta)
+    out.update(ship_peaks(lams, delta, force, residual.period))
     return out
 
 
@@ -181,7 +187,9 @@ def mdof_observables(residual, lams, X) -> dict:
     -------
     dict of (n,) arrays: ``amplitude`` (|U_1|), ``peak`` (max |u|), ``P_in`` = <f . y'>,
     ``P_a`` (absorbed by the nonlinear elements), ``P_fluid`` (by C) and the relative
-    ``balance`` (P_in - P_a - P_fluid) / |P_in|, in the model's units.
+    ``balance`` (P_in - P_a - P_fluid) / |P_in|, in the model's units, and the peaks over the
+    period ``P_a_peak`` (of the elements' total power) and ``force_peak`` (of the first element
+    coordinate's force), :func:`hbcont.postprocess.peaks.mdof_peaks`.
     """
     lams = np.asarray(lams, dtype=float)
     X = np.asarray(X, dtype=float).reshape(lams.size, residual.n_unknowns)
@@ -208,6 +216,7 @@ def mdof_observables(residual, lams, X) -> dict:
            "balance": (P_in - P_a - P_lin) / scale}
     if n > 1:
         out["subharmonic_amplitude"] = np.abs(U[:, 0, 1])
+    out.update(mdof_peaks(lams, U, Fc, n))
     return out
 
 
