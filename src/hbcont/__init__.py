@@ -18,6 +18,7 @@ from .errors import ConvergenceError, InputError, Termination  # noqa: E402
 from .problem import System, build_model, build_system  # noqa: E402
 from .analyses.compare import compare  # noqa: E402
 from .analyses.fold_curves import fold_curves  # noqa: E402
+from .analyses.orbit import orbit, orbits  # noqa: E402
 from .analyses.point import solve  # noqa: E402
 from .analyses.resume import resume  # noqa: E402
 from .analyses.sweep import sweep  # noqa: E402
@@ -228,4 +229,4 @@ def load_all(path):
 
 
 __all__ = ["Branch", "Table", "Config", "load_config", "ConvergenceError", "InputError", "Termination", "System",
-           "build_model", "build_system", "compare", "switch", "fold_curves", "ramp", "timesim", "resume", "solve", "sweep", "trace", "save", "load", "load_all", "study", "save_study", "load_study", "__version__"]
+           "build_model", "build_system", "compare", "orbit", "orbits", "switch", "fold_curves", "ramp", "timesim", "resume", "solve", "sweep", "trace", "save", "load", "load_all", "study", "save_study", "load_study", "__version__"]

@@ -23,7 +23,9 @@ from .hb.ship_residual import ShipHarmonicBalance
 from .models.mdof import duffing, two_dof
 from .models.ship import EquipmentParameters, IsolatorParameters, ShipModel, ShipParameters, WaveParameters
 from .options import QUADRATURES, HBOptions
+from .postprocess.mdof_orbit import MDOF_ORBITS
 from .postprocess.power import mdof_observables, ship_observables
+from .postprocess.ship_orbit import SHIP_ORBITS
 from .system import System
 
 
@@ -110,9 +112,11 @@ def build_system(config, *, method: str | None = None, time_samples: int | None 
             if H != 1 or n != 1:
                 raise InputError("analysis.method", "paper", "the paper's closed form has harmonics = 1 and period = 1 "
                                  "only")
-            return System(PaperFirstHarmonic(model), ship_observables, _ship_attrs)
-        return System(ShipHarmonicBalance(model, H, options=opts, period=n), ship_observables, _ship_attrs)
-    return System(MDOFHarmonicBalance(model, H, options=opts, period=n), mdof_observables, _mdof_attrs)
+            return System(PaperFirstHarmonic(model), ship_observables, _ship_attrs, SHIP_ORBITS)
+        return System(ShipHarmonicBalance(model, H, options=opts, period=n), ship_observables, _ship_attrs,
+                      SHIP_ORBITS)
+    return System(MDOFHarmonicBalance(model, H, options=opts, period=n), mdof_observables, _mdof_attrs,
+                  MDOF_ORBITS)
 
 
 def _hb_options(options, time_samples, quadrature) -> HBOptions:

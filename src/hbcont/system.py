@@ -34,11 +34,15 @@ class System:
         ``observer(res, lams, X) -> dict`` of per-point arrays (:mod:`hbcont.postprocess.power`).
     describe : callable
         ``describe(model) -> dict`` of scalars for the branch attributes.
+    orbiter : OrbitBuilder, optional
+        How one solution is synthesised over its period (:class:`~hbcont.postprocess.orbit.OrbitBuilder`:
+        :mod:`hbcont.postprocess.ship_orbit`, :mod:`hbcont.postprocess.mdof_orbit`).
     """
 
     res: object
     observer: Callable
     describe: Callable
+    orbiter: object = None
 
     # ------------------------------------------------------------ residual protocol
     @property
@@ -285,6 +289,49 @@ class System:
         if not lams.size:
             return {k: np.zeros(0) for k in EMPTY_OBSERVABLES}
         return {k: np.asarray(v, dtype=float) for k, v in self.observer(self.res, lams, np.asarray(X)).items()}
+
+    def orbit(self, x, Omega, **kw):
+        """One solution over its (n-fold) period: time histories, instantaneous powers, spectra.
+
+        Parameters
+        ----------
+        x : array
+            The solution (the residual's unknowns).
+        Omega : float
+            Its frequency.
+        **kw
+            ``stations``, ``options`` (OrbitOptions), ``name``, ``attrs`` of the model's orbit builder.
+
+        Returns
+        -------
+        Orbit
+        """
+        return self._orbiter().build(self, x, Omega, **kw)
+
+    def check_stations(self, stations=None):
+        """The validated hull stations x / L of this model (None for models without a hull).
+
+        Parameters
+        ----------
+        stations : sequence of float or str, optional
+            As for :func:`hbcont.postprocess.ship_orbit.hull_stations`.
+
+        Returns
+        -------
+        array or None
+
+        Raises
+        ------
+        InputError
+            An unknown station, or stations for a model without a hull.
+        """
+        return self._orbiter().stations(self.model, stations)
+
+    def _orbiter(self):
+        if self.orbiter is None:
+            from .errors import InputError
+            raise InputError("system", type(self.res).__name__, "has no orbit builder; build it with build_system")
+        return self.orbiter
 
     def attrs(self) -> dict:
         """Branch attributes describing the model: harmonics, exponents, scales, hbcont version.

@@ -10,6 +10,7 @@ module             driver
 ``fold_curves``    :func:`fold_curves` — folds in (Omega, parameter), cusps
 ``compare``        :func:`compare` — continuation plus both sweeps, jumps matched to folds
 ``timesim``        :func:`timesim`, :func:`ramp` — the time domain
+``orbit``          :func:`orbits`, :func:`orbit` — solutions over one period, instantaneous power flow
 =================  =========================================================
 
 Each reads a config (path, dict or :class:`hbcont.config.Config`), builds the
