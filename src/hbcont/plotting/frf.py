@@ -18,10 +18,17 @@ QUANTITIES = {
     "E_k": ("E_k", r"$E_k$ (eq. 53b)"),
     "P_in": ("P_in", r"$\langle P_{in} \rangle$"),
     "P_a": ("P_a", r"$\langle P_a \rangle$"),
+    "P_e_peak": ("P_e_peak", r"max $|P_e|$ over the period (eq. 50)"),
+    "P_a_peak": ("P_a_peak", r"max $P_a$ over the period (eq. 54)"),
+    "e_k_peak": ("e_k_peak", r"max $e_k$ over the period (eq. 53a)"),
+    "force_peak": ("force_peak", r"max $|f_c|$ over the period"),
 }
-_POWER = ("P_in", "P_a")
+_POWER = ("P_in", "P_a", "P_e_peak", "P_a_peak")
+#: quantities drawn as 20 log10 with ``db`` (amplitudes of field quantities); the others 10 log10
+_FIELD = ("amplitude", "peak", "force_peak")
 _MDOF_LABELS = {"amplitude": "first-harmonic amplitude of the element coordinate",
-                "peak": "max |element coordinate|"}
+                "peak": "max |element coordinate|", "P_a_peak": "max over the period of the elements' power",
+                "force_peak": "max |force| of the first element coordinate"}
 
 
 def values(branch, quantity: str, db: bool = False) -> tuple[np.ndarray, str]:
@@ -31,10 +38,11 @@ def values(branch, quantity: str, db: bool = False) -> tuple[np.ndarray, str]:
     ----------
     branch : Branch
     quantity : str
-        ``"amplitude"``, ``"peak"``, ``"E_k"``, ``"P_in"`` or ``"P_a"`` (:data:`QUANTITIES`).
+        ``"amplitude"``, ``"peak"``, ``"E_k"``, ``"P_in"``, ``"P_a"`` or a per-point peak
+        ``"P_e_peak"``, ``"P_a_peak"``, ``"e_k_peak"``, ``"force_peak"`` (:data:`QUANTITIES`).
     db : bool
         Decibels: powers in dB re 1e-12 W (scaled by ``attrs["power_scale"]``),
-        amplitude and peak 20 log10, E_k 10 log10.
+        amplitude, peak and force_peak 20 log10, E_k and e_k_peak 10 log10.
 
     Returns
     -------
@@ -63,7 +71,7 @@ def values(branch, quantity: str, db: bool = False) -> tuple[np.ndarray, str]:
             label = label + r" [dB re $10^{-12}$ W]"
         else:
             with np.errstate(divide="ignore"):
-                y = 20.0 * np.log10(np.abs(y)) if quantity in ("amplitude", "peak") else 10.0 * np.log10(np.abs(y))
+                y = 20.0 * np.log10(np.abs(y)) if quantity in _FIELD else 10.0 * np.log10(np.abs(y))
             label = label + " [dB]"
     return y, label
 
@@ -181,7 +189,7 @@ def plot_branch(branch, quantity: str = "amplitude", *, db: bool = False, ax=Non
         ax.annotate("", xy=(w[i], y[i]), xytext=(w[i - 1], y[i - 1]),
                     arrowprops=dict(arrowstyle="->", color=color, lw=1.2))
     if log is None:
-        log = not db and quantity in ("amplitude", "peak", "E_k", "P_in", "P_a")
+        log = not db and quantity in QUANTITIES
     if log and np.all(np.asarray(y)[np.isfinite(y)] > 0):
         ax.set_yscale("log")
     ax.set_xlabel(r"$\Omega = \omega_e / \Omega_0$")
