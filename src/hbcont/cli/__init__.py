@@ -11,12 +11,14 @@ import sys
 from ..errors import InputError
 from .compute import cmd_compare, cmd_folds, cmd_ramp, cmd_run, cmd_sweep, cmd_timesim, cmd_trace
 from .files import cmd_info, cmd_plot, cmd_study
+from .orbit import cmd_orbit
 from .parser import build_parser
 from .runtime import EXIT_FAILURE, EXIT_INPUT, EXIT_INTERRUPTED, EXIT_OK, Failure, Interrupted, StopFlag, UsageError
 
 
 COMMANDS = {"trace": cmd_trace, "compare": cmd_compare, "folds": cmd_folds, "timesim": cmd_timesim, "ramp": cmd_ramp,
-            "sweep": cmd_sweep, "study": cmd_study, "run": cmd_run, "info": cmd_info, "plot": cmd_plot}
+            "sweep": cmd_sweep, "study": cmd_study, "run": cmd_run, "info": cmd_info, "plot": cmd_plot,
+            "orbit": cmd_orbit}
 
 
 def main(argv=None) -> int:

@@ -49,10 +49,15 @@ def cmd_study(args, stop):
 def cmd_info(args, stop):
     """``hbcont info FILE``: describe an hbcont HDF5 file (``--json`` for machine-readable output)."""
     from ..io.hdf5 import file_info, load_all
+    from ..io.orbit_file import load_orbits
     from ..io.study_file import is_study_file, load_study
+    from .orbit import orbit_line
     info = file_info(args.file)
     branches = load_all(args.file)
     data = {"file": args.file, **info, "branches": [b.summary() for b in branches.values()]}
+    orbits = load_orbits(args.file)
+    if orbits:
+        data["orbits"] = [o.summary() for o in orbits.values()]
     study = load_study(args.file) if is_study_file(args.file) else None
     if study is not None:
         data["cases"] = [{"name": c.name, "status": c.status, "error": c.error, "overrides": c.overrides,
@@ -65,6 +70,8 @@ def cmd_info(args, stop):
           f"created {info.get('created')}")
     for s in data["branches"]:
         print(text_summary(s, indent="  "))
+    for o in orbits.values():
+        print(orbit_line(o, indent="  orbit "))
     for c in data.get("cases", []):
         print(f"  case {c['name']}: {c['status']}" + (f" ({c['error']})" if c["error"] else "")
               + f", {c['seconds']:.2f} s")

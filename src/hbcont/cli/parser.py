@@ -42,7 +42,7 @@ def _harmonics(text):
     return v
 
 
-QUANTITIES = ("amplitude", "peak", "E_k", "P_in", "P_a")
+QUANTITIES = ("amplitude", "peak", "E_k", "P_in", "P_a", "P_e_peak", "P_a_peak", "e_k_peak", "force_peak")
 
 
 def _common(sp, out_required=True):
@@ -135,6 +135,25 @@ def _file_commands(sub):
     pl.add_argument("--branch", action="append", help="only these branches (repeatable)")
 
 
+def _orbit_command(sub):
+    o = sub.add_parser("orbit", help="the orbits at one frequency over a period: time histories, instantaneous "
+                                     "power flow, spectra, <p_in> along the hull")
+    o.add_argument("source", help="TOML config (solved at --omega) or an hbcont HDF5 file (its --branch)")
+    o.add_argument("--branch", help="branch of FILE (default: its first continuation branch)")
+    o.add_argument("--omega", type=_positive_float, help="frequency Omega: every solution (every point of the branch)")
+    o.add_argument("--index", type=int, help="one stored point of the branch of FILE instead of --omega")
+    o.add_argument("--station", action="append", metavar="X",
+                   help="hull station x/L in [0, 1], 'equipment' or 'midship' (repeatable; default 0, x_c/L, 0.5, 1)")
+    o.add_argument("--harmonics", type=_harmonics, help="number of harmonics H (CONFIG only)")
+    o.add_argument("--period", type=_positive_int, help="period-N orbits (CONFIG only)")
+    o.add_argument("--samples", type=_positive_int, help="time samples per period (default 512)")
+    o.add_argument("-o", "--output", help="HDF5 file the orbits are added to, under /orbits/<name>")
+    o.add_argument("--figure", help="figure of the orbits (PNG, PDF, SVG)")
+    o.add_argument("--nondimensional", action="store_true", help="the paper's nondimensional values, not SI units")
+    o.add_argument("--name", help="prefix of the orbit names (default the branch name, or 'point')")
+    o.add_argument("--json", action="store_true", help="machine-readable summary")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The ``hbcont`` parser with every subcommand (``hbcont --help``).
 
@@ -151,4 +170,5 @@ def build_parser() -> argparse.ArgumentParser:
     _continuation_commands(sub)
     _time_domain_commands(sub)
     _file_commands(sub)
+    _orbit_command(sub)
     return p
