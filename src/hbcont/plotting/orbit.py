@@ -54,11 +54,16 @@ def _spectrum(ax, orbits, name, text, nondim):
         ax.vlines(k[keep], SPECTRUM_FLOOR * top, amp[keep], color=f"C{j}", lw=1.5)
         ax.plot(k[keep], amp[keep], "o", color=f"C{j}", ms=4)
     if top > 0:
+        from matplotlib.ticker import LogLocator, NullFormatter
         ax.set_yscale("log")
         ax.set_ylim(max(SPECTRUM_FLOOR * top, top * 1e-9), top * 3)
+        ax.yaxis.set_major_locator(LogLocator(numticks=6))
+        ax.yaxis.set_minor_formatter(NullFormatter())
+    from matplotlib.ticker import MaxNLocator
     o = orbits[0]
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     ax.set_xlabel(f"harmonic k (frequency k Ω/{o.period})" if o.period > 1 else "harmonic k (frequency k Ω)")
-    ax.set_ylabel(_axis(o, name, f"|{text}_k|", nondim))
+    ax.set_ylabel(_axis(o, name, f"amplitude of {text}", nondim))
 
 
 def _kind(name):
@@ -208,5 +213,5 @@ def plot_orbit(orbits, *, nondimensional: bool = False, title=None):
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=7)
     fig.suptitle(title or default)
-    fig.tight_layout()
+    fig.subplots_adjust(left=0.05, right=0.97, bottom=0.06, top=0.93, wspace=0.32, hspace=0.38)
     return fig, axes
