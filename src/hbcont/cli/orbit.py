@@ -10,6 +10,7 @@ from ..errors import ConvergenceError
 from .runtime import atomic_savefig, check_output, Failure, UsageError
 
 HDF5_SUFFIXES = (".h5", ".hdf5")
+FIGURE_SUFFIXES = (".png", ".pdf", ".svg")
 
 
 def cmd_orbit(args, stop):
@@ -18,8 +19,8 @@ def cmd_orbit(args, stop):
         raise UsageError("give --omega W (every solution there) or --index I (a stored point), not both "
                          "(see `hbcont orbit --help`)")
     check_output(args.output)
-    if args.figure:
-        check_output(args.figure, (".png", ".pdf", ".svg"))
+    if args.figure and Path(args.figure).suffix.lower() not in FIGURE_SUFFIXES:
+        raise UsageError(f"--figure {args.figure}: use a file name ending in {' or '.join(FIGURE_SUFFIXES)}")
     from ..options import OrbitOptions
     options = OrbitOptions(time_samples=args.samples) if args.samples else None
     kw = dict(stations=args.station, options=options, name=args.name)
