@@ -227,3 +227,28 @@ def test_peaks_agree_with_time_integration_to_the_truncation_error(time_runs):
             grid = (fine.attrs[name] - float(np.max(of_orbit(fine.arrays)))) / fine.attrs[name]
             assert 0 <= grid < 1e-3, (W, name, grid)               # sampling lowers a maximum, a little
             assert abs(o.attrs[name] - sampled) / sampled <= 1.5 * trunc + grid + 1e-6, (W, name, trunc)
+
+
+# ------------------------------------------------------------------ from a branch
+def test_the_orbits_of_a_branch_at_a_frequency_are_its_solutions_there():
+    """Between stored points the interpolated coefficients are corrected by Newton onto the solutions at Omega."""
+    b = hbcont.trace(DUFFING, harmonics=3)
+    pts = hbcont.solve(DUFFING, 1.5, harmonics=3)
+    found = hbcont.orbits(b, 1.5)
+    assert len(found) == 3 == len(pts)
+    for o in found:
+        k = int(np.argmin([np.max(np.abs(o.coefficients - c)) for c in pts.coefficients]))
+        assert np.max(np.abs(o.coefficients - pts.coefficients[k])) < 1e-9 * np.max(np.abs(pts.coefficients[k]))
+        assert o.attrs["stable"] == bool(pts.stable[k]) and 0 < o.attrs["fraction"] < 1
+    assert [o.name for o in found] == [f"continuation-omega1.5-{k}" for k in (1, 2, 3)]
+    one = hbcont.orbit(b, index=10)
+    assert np.array_equal(one.coefficients, b.coefficients[10]) and one.omega == b.omega[10]
+    assert one.attrs["P_a_peak"] == pytest.approx(b.P_a_peak[10], rel=1e-14)
+    assert one.attrs["force_peak"] == pytest.approx(b.force_peak[10], rel=1e-14)
+    assert hbcont.orbit(b, 1.5, solution=2).name == found[2].name
+    for kw, field in ((dict(omega=1.5), "omega"), (dict(omega=1.5, solution=3), "solution"),
+                      (dict(omega=3.5), "omega"), (dict(index=len(b)), "index"), (dict(index=-1), "index"),
+                      (dict(omega=1.5, index=2), "omega"), (dict(omega=1.5, stations=[0.5]), "station")):
+        with pytest.raises(hbcont.InputError) as info:
+            hbcont.orbit(b, **kw)
+        assert str(info.value).startswith(field) and "\n" not in str(info.value), (kw, str(info.value))
