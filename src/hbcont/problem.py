@@ -23,7 +23,9 @@ from .hb.ship_residual import ShipHarmonicBalance
 from .models.mdof import duffing, two_dof
 from .models.ship import EquipmentParameters, IsolatorParameters, ShipModel, ShipParameters, WaveParameters
 from .options import QUADRATURES, HBOptions
+from .postprocess.mdof_orbit import MDOF_ORBITS
 from .postprocess.power import mdof_observables, ship_observables
+from .postprocess.ship_orbit import SHIP_ORBITS
 from .system import System
 
 
@@ -108,7 +110,7 @@ def build_system(config, *, method: str | None = None, time_samples: int | None 
     if cfg.model == "ship" and method == "paper":
         if H != 1 or n != 1:
             raise InputError("analysis.method", "paper", "the paper's closed form has harmonics = 1 and period = 1 only")
-        return System(PaperFirstHarmonic(model), ship_observables, _ship_attrs)
+        return System(PaperFirstHarmonic(model), ship_observables, _ship_attrs, SHIP_ORBITS)
     return system_of_model(model, H, period=n, options=opts)
 
 
@@ -142,8 +144,10 @@ def system_of_model(model, harmonics: int, *, period: int = 1, options: HBOption
     """
     opts = _hb_options(options, None, "auto")
     if isinstance(model, ShipModel):
-        return System(ShipHarmonicBalance(model, harmonics, options=opts, period=period), ship_observables, _ship_attrs)
-    return System(MDOFHarmonicBalance(model, harmonics, options=opts, period=period), mdof_observables, _mdof_attrs)
+        return System(ShipHarmonicBalance(model, harmonics, options=opts, period=period), ship_observables, _ship_attrs,
+                      SHIP_ORBITS)
+    return System(MDOFHarmonicBalance(model, harmonics, options=opts, period=period), mdof_observables, _mdof_attrs,
+                  MDOF_ORBITS)
 
 
 def _hb_options(options, time_samples, quadrature) -> HBOptions:

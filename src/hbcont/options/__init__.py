@@ -14,7 +14,7 @@ module             options
 ``hb``             :class:`HBOptions`
 ``stability``      :class:`StabilityOptions`, :class:`ShootingOptions`
 ``timedomain``     :class:`SteadyStateOptions`, :class:`RampOptions`
-``postprocess``    :class:`AttractorOptions`
+``postprocess``    :class:`AttractorOptions`, :class:`OrbitOptions`
 ``landing``        :class:`LandingOptions`, :class:`SeedOptions`
 =================  =====================================================
 """
@@ -23,12 +23,12 @@ from .continuation import (ContinuationOptions, FoldCurveOptions, NewtonOptions,
                            SwitchOptions)
 from .hb import QUADRATURES, HBOptions
 from .landing import LANDING_KINDS, LandingOptions, SeedOptions
-from .postprocess import AttractorOptions
+from .postprocess import AttractorOptions, OrbitOptions
 from .stability import FD_SCHEMES, MONODROMY, ShootingOptions, StabilityOptions
 from .timedomain import RampOptions, SteadyStateOptions
 
 __all__ = ["NewtonOptions", "SweepOptions", "ContinuationOptions", "PieceOptions", "FoldCurveOptions", "SwitchOptions",
            "HBOptions", "StabilityOptions", "ShootingOptions", "SteadyStateOptions", "RampOptions", "AttractorOptions",
-           "LandingOptions", "SeedOptions", "LANDING_KINDS",
+           "OrbitOptions", "LandingOptions", "SeedOptions", "LANDING_KINDS",
            "QUADRATURES", "MONODROMY", "FD_SCHEMES", "METHODS",
            "IMPLICIT", "check_integrator", "_Options"]
