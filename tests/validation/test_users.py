@@ -179,7 +179,10 @@ def test_export_csv_holds_the_branch(tmp_path, duffing_branch):
     with open(tmp_path / "csv" / "continuation.csv", newline="") as fh:
         rows = list(csv.reader(fh))
     header, data = rows[0], np.array(rows[1:], dtype=float)
-    assert header[:8] == ["omega", "amplitude", "peak", "P_in", "P_a", "P_fluid", "balance", "stable"]
+    assert header[:7] == ["omega", "amplitude", "peak", "P_in", "P_a", "P_fluid", "balance"]
+    assert header[7:header.index("stable")] == ["P_a_peak", "force_peak"]    # the per-point peaks (MDOF: two)
+    for key in ("P_a_peak", "force_peak"):
+        np.testing.assert_array_equal(data[:, header.index(key)], getattr(duffing_branch, key))
     assert len(data) == len(duffing_branch)
     np.testing.assert_array_equal(data[:, 0], duffing_branch.omega)           # 17 digits: exact round trip
     np.testing.assert_array_equal(data[:, 1], duffing_branch.amplitude)

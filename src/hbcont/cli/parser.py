@@ -42,7 +42,7 @@ def _harmonics(text):
     return v
 
 
-QUANTITIES = ("amplitude", "peak", "E_k", "P_in", "P_a")
+QUANTITIES = ("amplitude", "peak", "E_k", "P_in", "P_a", "P_e_peak", "P_a_peak", "e_k_peak", "force_peak")
 
 
 def _common(sp, out_required=True):
@@ -66,6 +66,8 @@ def _continuation_commands(sub):
     t.add_argument("--no-stability", action="store_true", help="skip stability")
     t.add_argument("--direction", choices=("up", "down"), default="up", help="start at omega_min (up) or omega_max")
     t.add_argument("--resume", metavar="FILE", help="continue the stored branch of FILE from its last point")
+    t.add_argument("--scan", type=int, metavar="K", help="with --period N > 1: start-scan frequencies "
+                   "(default SeedOptions.scan_points; 0: seed from period doublings and landings only)")
     t.add_argument("--isolas", action="store_true",
                    help="also search for isolated closed branches (one amplitude scan per frequency, slower)")
 
@@ -76,11 +78,24 @@ def _continuation_commands(sub):
     c.add_argument("--quantity", choices=QUANTITIES, default="amplitude")
     c.add_argument("--db", action="store_true", help="the figure in decibels (ship powers re 1e-12 W)")
     c.add_argument("--zoom", action="store_true", help="the figure with a panel zooming on each jump region")
+    c.add_argument("--landings", action="store_true",
+                   help="also integrate from every fold, NS and PD point to where the response lands")
 
     s = sub.add_parser("sweep", help="naive up or down frequency sweep (the paper's method)")
     _common(s)
     s.add_argument("--direction", choices=("up", "down"), required=True)
     s.add_argument("--step", type=_positive_float, help="frequency step (default analysis.sweep_step)")
+
+    la = sub.add_parser("landings", help="where the response goes from each fold, NS and PD point (time domain)")
+    _common(la)
+    la.add_argument("--no-seed", action="store_true", help="do not trace the branches the landings reach")
+
+    sw = sub.add_parser("switch", help="the branch born at a branch point or period doubling of a stored branch")
+    sw.add_argument("file", help="HDF5 file with the traced branch")
+    sw.add_argument("--branch", help="branch name (default: the file's only branch)")
+    sw.add_argument("--at", type=int, required=True, help="point index of the branch point or period doubling")
+    sw.add_argument("-o", "--output", required=True, help="output HDF5 file (appended to)")
+    sw.add_argument("--name", help="name of the new branch")
 
     f = sub.add_parser("folds", help="continue the folds in (Omega, PARAM) and locate the cusps")
     f.add_argument("config", help="TOML config file")
@@ -148,6 +163,25 @@ def _file_commands(sub):
     ex.add_argument("--csv", required=True, metavar="DIR", help="output folder (created if missing)")
 
 
+def _orbit_command(sub):
+    o = sub.add_parser("orbit", help="the orbits at one frequency over a period: time histories, instantaneous "
+                                     "power flow, spectra, <p_in> along the hull")
+    o.add_argument("source", help="TOML config (solved at --omega) or an hbcont HDF5 file (its --branch)")
+    o.add_argument("--branch", help="branch of FILE (default: its first continuation branch)")
+    o.add_argument("--omega", type=_positive_float, help="frequency Omega: every solution (every point of the branch)")
+    o.add_argument("--index", type=int, help="one stored point of the branch of FILE instead of --omega")
+    o.add_argument("--station", action="append", metavar="X",
+                   help="hull station x/L in [0, 1], 'equipment' or 'midship' (repeatable; default 0, x_c/L, 0.5, 1)")
+    o.add_argument("--harmonics", type=_harmonics, help="number of harmonics H (CONFIG only)")
+    o.add_argument("--period", type=_positive_int, help="period-N orbits (CONFIG only)")
+    o.add_argument("--samples", type=_positive_int, help="time samples per period (default 512)")
+    o.add_argument("-o", "--output", help="HDF5 file the orbits are added to, under /orbits/<name>")
+    o.add_argument("--figure", help="figure of the orbits (PNG, PDF, SVG)")
+    o.add_argument("--nondimensional", action="store_true", help="the paper's nondimensional values, not SI units")
+    o.add_argument("--name", help="prefix of the orbit names (default the branch name, or 'point')")
+    o.add_argument("--json", action="store_true", help="machine-readable summary")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The ``hbcont`` parser with every subcommand (``hbcont --help``).
 
@@ -164,6 +198,7 @@ def build_parser() -> argparse.ArgumentParser:
     _continuation_commands(sub)
     _time_domain_commands(sub)
     _file_commands(sub)
+    _orbit_command(sub)
     for sp in sub.choices.values():
         sp.add_argument("-v", "--verbose", action="count", default=0,
                         help="log what the solvers decide: -v folds, bifurcations, fresh starts; -vv every step")

@@ -3,6 +3,8 @@ from __future__ import annotations
 
 import logging
 
+from ..analyses.landings import describe
+
 #: a message longer than this is cut at a clause boundary on stderr; the whole text goes to the log (-v)
 MESSAGE_CHARS = 240
 log = logging.getLogger("hbcont.cli")
@@ -73,6 +75,8 @@ def text_summary(s: dict, indent=""):
     str
     """
     law = f"p = {s['p']}, q = {s['q']}, " if s.get("p") is not None else ""
+    if int(s.get("period") or 1) > 1:
+        law = f"period {s['period']} (harmonics of Omega/{s['period']}), " + law
     lines = [f"{indent}branch '{s['name']}' ({s['kind']}): {s['points']} points, Omega "
              f"{s['omega_range'][0]:.4g}..{s['omega_range'][1]:.4g}, H = {s.get('harmonics')}, "
              f"{law}{s.get('termination')}" if s["points"] else
@@ -97,6 +101,14 @@ def text_summary(s: dict, indent=""):
     for c in s.get("cusps", []):
         lines.append(f"{indent}  cusp at {s.get('param')} = {c['param_value']:.10g}, Omega = {c['omega']:.10g} "
                      f"({c['status']})")
+    for seed in s.get("seeds", []):
+        lines.append(f"{indent}  seeded by the {seed}")
+    if s.get("switched_from"):
+        w = s["switched_from"]
+        lines.append(f"{indent}  switched from the {w['kind']} at Omega = {w['omega']:.10g} of {w['branch']} "
+                     f"(point {w['index']})")
+    for row in s.get("landings", []):
+        lines.append(f"{indent}  {describe(row)}")
     for seg in s.get("segments", []):
         lines.append(f"{indent}  {'stable  ' if seg['stable'] else 'unstable'} Omega {seg['omega_start']:.8g} -> "
                      f"{seg['omega_end']:.8g} ({seg['points']} points)")

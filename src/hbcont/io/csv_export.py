@@ -23,8 +23,8 @@ from ..branch import Branch
 #: characters kept in file names; others (spaces, commas of study case names) become "_"
 _UNSAFE = re.compile(r"[^A-Za-z0-9._=+-]")
 #: the quantities a reader looks for first, in this order; other stored arrays follow alphabetically
-FIRST_COLUMNS = ("amplitude", "peak", "E_k", "P_in", "P_a", "P_fluid", "balance", "param_value",
-                 "subharmonic_amplitude")
+FIRST_COLUMNS = ("amplitude", "peak", "E_k", "P_in", "P_a", "P_fluid", "balance", "P_e_peak", "P_a_peak",
+                 "e_k_peak", "force_peak", "param_value", "subharmonic_amplitude")
 #: digits written for floats (round trip of a double)
 FLOAT_FORMAT = "{:.17g}"
 

@@ -12,8 +12,10 @@ import numpy as np
 #: the paper's dB reference for power, 1e-12 W
 DB_REF_W = 1e-12
 #: the quantities a branch can be plotted against Omega
-QUANTITIES = ("amplitude", "peak", "E_k", "P_in", "P_a")
-POWERS = ("P_in", "P_a", "P_fluid")
+QUANTITIES = ("amplitude", "peak", "E_k", "P_in", "P_a", "P_e_peak", "P_a_peak", "e_k_peak", "force_peak")
+POWERS = ("P_in", "P_a", "P_fluid", "P_e_peak", "P_a_peak")
+#: amplitudes of field quantities: 20 log10 in dB (energies and powers 10 log10)
+FIELDS = ("amplitude", "peak", "force_peak")
 #: a power whose largest |value| is below this fraction of the largest input power is round-off
 #: (a conservative element absorbs no power on average): its panel gets a note, not a curve of noise
 NOISE_RTOL = 1e-9
@@ -26,6 +28,15 @@ _SHIP = {
             r"$10\log_{10}E_k$ [dB re $(a\Omega_0)^2$ per unit mass]"),
     "P_in": ("Input power (time average)", r"$\langle P_{in} \rangle$ [W]", r"$\langle P_{in} \rangle$ [dB re $10^{-12}$ W]"),
     "P_a": ("Power absorbed by the isolator", r"$\langle P_a \rangle$ [W]", r"$\langle P_a \rangle$ [dB re $10^{-12}$ W]"),
+    "P_e_peak": ("Power into the equipment, peak over the period", r"$\max|P_e|$ [W] (eq. 50)",
+                 r"$\max|P_e|$ [dB re $10^{-12}$ W]"),
+    "P_a_peak": ("Power absorbed by the isolator, peak over the period", r"$\max P_a$ [W] (eq. 54)",
+                 r"$\max P_a$ [dB re $10^{-12}$ W]"),
+    "e_k_peak": ("Kinetic energy of the equipment, peak over the period",
+                 r"$\max e_k$ [per unit mass, in $(a\Omega_0)^2$] (eq. 53a)",
+                 r"$10\log_{10}\max e_k$ [dB re $(a\Omega_0)^2$ per unit mass]"),
+    "force_peak": ("Isolator force, peak over the period", r"$\max|f_c|$ [in $M a \Omega_0^2$]",
+                   r"$20\log_{10}\max|f_c|$ [dB re $M a \Omega_0^2$]"),
 }
 _OTHER = {
     "amplitude": ("Response amplitude, first harmonic", r"$|u_1|$ of element 1's coordinate [model units]",
@@ -37,6 +48,14 @@ _OTHER = {
              r"$10\log_{10}\langle P_{in} \rangle$ [dB re 1 model unit]"),
     "P_a": ("Power into the nonlinear elements", r"$\langle P_a \rangle$ [model units]",
             r"$10\log_{10}\langle P_a \rangle$ [dB re 1 model unit]"),
+    "P_e_peak": ("Power into the equipment, peak over the period", r"$\max|P_e|$ [model units]",
+                 r"$10\log_{10}\max|P_e|$ [dB re 1 model unit]"),
+    "P_a_peak": ("Power into the nonlinear elements, peak over the period", r"$\max P_a$ [model units]",
+                 r"$10\log_{10}\max P_a$ [dB re 1 model unit]"),
+    "e_k_peak": ("Kinetic energy, peak over the period", r"$\max e_k$ [model units]",
+                 r"$10\log_{10}\max e_k$ [dB re 1 model unit]"),
+    "force_peak": ("Force of element 1, peak over the period", r"$\max|F_1|$ [model units]",
+                   r"$20\log_{10}\max|F_1|$ [dB re 1 model unit]"),
 }
 
 
@@ -107,7 +126,8 @@ def values(branch, quantity: str, db: bool = False) -> tuple[np.ndarray, str]:
     ----------
     branch : Branch
     quantity : str
-        ``"amplitude"``, ``"peak"``, ``"E_k"``, ``"P_in"`` or ``"P_a"`` (:data:`QUANTITIES`).
+        ``"amplitude"``, ``"peak"``, ``"E_k"``, ``"P_in"``, ``"P_a"`` or a per-point peak over the
+        period ``"P_e_peak"``, ``"P_a_peak"``, ``"e_k_peak"``, ``"force_peak"`` (:data:`QUANTITIES`).
     db : bool
         Decibels.
 
@@ -133,7 +153,7 @@ def values(branch, quantity: str, db: bool = False) -> tuple[np.ndarray, str]:
         if quantity in POWERS:
             ref = DB_REF_W if is_ship(branch) else 1.0
             return 10.0 * np.log10(np.abs(y) * scale / ref), label
-        factor = 20.0 if quantity in ("amplitude", "peak") else 10.0
+        factor = 20.0 if quantity in FIELDS else 10.0
         return factor * np.log10(np.abs(y)), label
 
 
@@ -151,7 +171,7 @@ def noise_note(branch, quantity: str) -> str:
         E.g. ``"<P_a> is zero to round-off (at most 3e-17 of the largest input power): the
         nonlinear element is conservative"``.
     """
-    if quantity not in POWERS or quantity == "P_in" or getattr(branch, quantity) is None or branch.P_in is None:
+    if quantity not in ("P_a", "P_fluid") or getattr(branch, quantity) is None or branch.P_in is None:
         return ""
     y, ref = np.abs(np.asarray(getattr(branch, quantity), float)), np.abs(np.asarray(branch.P_in, float))
     if not len(y) or not np.all(np.isfinite(y)) or np.max(ref, initial=0.0) == 0.0:
@@ -165,5 +185,5 @@ def noise_note(branch, quantity: str) -> str:
             f"{what} energy but dissipate none\non average (a conservative law)")
 
 
-__all__ = ["DB_REF_W", "QUANTITIES", "POWERS", "NOISE_RTOL", "is_ship", "frequency_label", "describe", "values",
+__all__ = ["DB_REF_W", "QUANTITIES", "POWERS", "FIELDS", "NOISE_RTOL", "is_ship", "frequency_label", "describe", "values",
            "noise_note"]

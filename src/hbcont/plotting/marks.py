@@ -20,6 +20,8 @@ SWEEP_STYLES = {"sweep-up": ("^", "tab:red", "sweep up (Newton from the previous
                 "sweep-down": ("v", "tab:blue", "sweep down (Newton from the previous point)")}
 RAMP_STYLES = {"ramp-up": ("tab:orange", "ramp up (time domain)"), "ramp-down": ("tab:purple", "ramp down (time domain)")}
 TIMESIM_MARKER = "*"
+#: landings (where the response goes from a fold, NS or PD point, in the time domain): colour, legend text
+LANDING_STYLE = ("tab:orange", "landing (time domain)")
 #: the colour of the style entries of the legend (the branches have their own colours)
 NEUTRAL = "0.25"
 
@@ -35,10 +37,10 @@ def shown_marks(branches) -> dict:
     -------
     dict
         ``stable``, ``unstable``, ``fold``, ``jump`` (bool), ``bifurcations``, ``sweeps`` and
-        ``ramps`` (lists of kinds, in first-seen order), ``timesim`` (bool).
+        ``ramps`` (lists of kinds, in first-seen order), ``timesim`` and ``landing`` (bool).
     """
     out = {"stable": False, "unstable": False, "fold": False, "jump": False, "bifurcations": [], "sweeps": [],
-           "ramps": [], "timesim": False}
+           "ramps": [], "timesim": False, "landing": False}
     for b in branches:
         kind = b.kind
         if kind in SWEEP_STYLES:
@@ -53,6 +55,7 @@ def shown_marks(branches) -> dict:
             out["unstable"] |= st is not None and not bool(st.all()) or (st is None and len(b.folds) > 0)
         out["fold"] |= len(b.folds) > 0 and kind not in SWEEP_STYLES
         out["jump"] |= len(b.jumps) > 0
+        out["landing"] |= len(getattr(b, "landings", ())) > 0
         for k in b.bifurcations.kind if len(b.bifurcations) else []:
             if k in BIFURCATION_MARKERS and k not in out["bifurcations"]:
                 out["bifurcations"].append(k)
@@ -97,6 +100,8 @@ def mark_legend(ax, branches, **legend_kw):
         handles.append(Line2D([], [], color=NEUTRAL, ls="", marker=TIMESIM_MARKER, ms=8, label="time-domain steady state"))
     if s["jump"]:
         handles.append(Line2D([], [], color=NEUTRAL, ls="-", marker=">", ms=5, label="jump (arrow)"))
+    if s["landing"]:
+        handles.append(Line2D([], [], color=LANDING_STYLE[0], ls=":", marker="o", mfc="none", label=LANDING_STYLE[1]))
     if not handles:
         return None
     kw = {"fontsize": 7, "loc": "best", "framealpha": 0.85}
@@ -104,5 +109,5 @@ def mark_legend(ax, branches, **legend_kw):
     return ax.legend(handles=handles, **kw)
 
 
-__all__ = ["FOLD_MARKER", "BIFURCATION_MARKERS", "SWEEP_STYLES", "RAMP_STYLES", "TIMESIM_MARKER", "shown_marks",
+__all__ = ["FOLD_MARKER", "BIFURCATION_MARKERS", "SWEEP_STYLES", "RAMP_STYLES", "TIMESIM_MARKER", "LANDING_STYLE", "shown_marks",
            "mark_legend"]
