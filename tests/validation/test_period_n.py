@@ -1,9 +1,10 @@
 """Period-n harmonic balance (analysis.period): orbits of period n 2 pi / Omega in harmonics of Omega / n.
 
 References are independent of the harmonic balance: the rigid ship (p = 1, q = 2) started from
-rest at Omega = 0.40 settles, by direct time integration, on an orbit that repeats every two
-forcing periods (issue 14); its Fourier coefficients over the two periods are the reference of
-the period-2 solution, and shooting over 2T gives its Floquet multipliers.
+rest settles, by direct time integration, on an orbit that repeats every two forcing periods at
+Omega = 0.40 and every three at Omega = 0.46 (issue 14); its Fourier coefficients over the n
+periods are the reference of the period-n solution, and shooting over nT gives its Floquet
+multipliers.
 """
 from __future__ import annotations
 
@@ -43,52 +44,57 @@ def test_the_period_2_formulation_holds_the_period_1_orbits_exactly():
     assert b2.attrs["period"] == 2
 
 
-@pytest.fixture(scope="module")
-def rigid_period_2():
-    """The rigid ship's period-2 attractor at Omega = 0.40 from rest, sampled over its two periods."""
+# (n, Omega, the harmonic counts of the convergence check: 3, 5 and 7 times Omega)
+CASES = {2: (0.40, (6, 10, 14)), 3: (0.46, (9, 15, 21))}
+
+
+@pytest.fixture(scope="module", params=sorted(CASES), ids=lambda n: f"period-{n}")
+def rigid_period_n(request):
+    """The rigid ship's period-n attractor from rest, sampled over its n periods."""
+    n = request.param
+    W = CASES[n][0]
     cfg = hbcont.load_config(RIGID)
-    W = 0.40
     model = hbcont.build_model(cfg)
     r = steady_state(model, W, harmonics=3, options=SteadyStateOptions(max_periods=3000, tol=1e-9))
     ode = as_ode(model)
     N, P = 512, 2.0 * np.pi / W
-    grid = r.periods * P + np.arange(2 * N + 1) / N * P
+    grid = r.periods * P + np.arange(n * N + 1) / N * P
     run = integrate(frequency_field(ode, W), (grid[0], grid[-1]), r.state, ivp_settings(ode, "DOP853", 1e-11, 1e-13,
                                                                                           np.inf),
                     kinks=ode.kinks, t_eval=grid)
     assert run.success
-    return cfg, W, r, ode.output(run.samples[:, :2 * N]), ode.observables(grid[:2 * N], run.samples[:, :2 * N], W,
-                                                                       np.zeros(3))
+    return cfg, n, W, r, ode.output(run.samples[:, :n * N]), ode.observables(grid[:n * N], run.samples[:, :n * N], W,
+                                                                           np.zeros(3))
 
 
-def _period_2(cfg, W, samples, H):
-    system = hbcont.build_system(cfg.with_overrides(harmonics=H, period=2))
+def _period_n(cfg, n, W, samples, H):
+    system = hbcont.build_system(cfg.with_overrides(harmonics=H, period=n))
     ref = fourier_coefficients(samples, H).ravel()
     sol = newton(lambda z: system.linearize(z, W, False)[:2], ref, NewtonOptions(max_iter=50))
     assert sol.converged
     return system, sol.x, ref
 
 
-def test_rigid_ship_period_2_orbit_equals_time_integration(rigid_period_2):
-    cfg, W, r, samples, td = rigid_period_2
-    assert r.status is SteadyStateStatus.SUBHARMONIC and r.order == 2
+def test_rigid_ship_period_n_orbit_equals_time_integration(rigid_period_n):
+    cfg, n, W, r, samples, td = rigid_period_n
+    assert r.status is SteadyStateStatus.SUBHARMONIC and r.order == n
     errors = []
-    for H in (6, 10, 14):
-        system, x, ref = _period_2(cfg, W, samples, H)
+    for H in CASES[n][1]:
+        system, x, ref = _period_n(cfg, n, W, samples, H)
         errors.append(np.max(np.abs(x - ref)) / np.max(np.abs(ref)))
     assert errors[-1] < 1e-6 and errors[0] > errors[1] > errors[2], errors
-    b = hbcont.Branch.from_solutions(system, [W], [x], name="p2", kind="points")
-    assert abs(b.balance[0]) < 1e-10                               # the power balance over 2T
+    b = hbcont.Branch.from_solutions(system, [W], [x], name=f"p{n}", kind="points")
+    assert abs(b.balance[0]) < 1e-10                               # the power balance over nT
     assert b.subharmonic_amplitude[0] > 0.5 * b.amplitude[0]       # a genuine subharmonic
-    # the time-averaged input power over the two periods, from the time domain
+    # the time-averaged input power over the n periods, from the time domain
     assert b.P_in[0] == pytest.approx(td["P_in"], rel=1e-5)
 
 
-def test_rigid_ship_period_2_multipliers_equal_shooting_over_two_periods(rigid_period_2):
-    cfg, W, r, samples, _ = rigid_period_2
-    system, x, _ = _period_2(cfg, W, samples, 14)
+def test_rigid_ship_period_n_multipliers_equal_shooting_over_n_periods(rigid_period_n):
+    cfg, n, W, r, samples, _ = rigid_period_n
+    system, x, _ = _period_n(cfg, n, W, samples, CASES[n][1][-1])
     sh = shooting(system, x, W)
-    assert sh.converged and sh.period == pytest.approx(2 * 2 * np.pi / W)
+    assert sh.converged and sh.period == pytest.approx(n * 2 * np.pi / W)
     mu = point_multipliers(system, x, W, StabilityOptions())
     assert abs(np.max(np.abs(mu)) - np.max(np.abs(sh.multipliers))) < 1e-6
     assert np.max(np.abs(mu)) < 1.0                                 # stable, as the time integration found
