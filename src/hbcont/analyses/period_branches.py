@@ -89,7 +89,7 @@ def period_branches(config, period: int | None = None, *, seed_options: SeedOpti
         landed = landings(branch=primary, seed={n}, options=ctx.options, continuation=continuation,
                           stability_options=stability_options, should_stop=should_stop, context=ctx)
         _adopt(found, [b for b in landed[1:] if int(b.attrs.get("period", 1)) == n], n)
-    if seeds.scan_points and not ctx.stopped():
+    if (seeds.scan_points or seeds.scan_frequencies) and not ctx.stopped():
         _start_scan(ctx, primary, n, seeds, found)
     return [primary] + found
 
@@ -139,7 +139,9 @@ def _known(ctx, found, n, coefficients, omega, note, lift=False) -> bool:
 def _start_scan(ctx, primary, n: int, seeds: SeedOptions, found: list):
     lo, hi = ctx.window
     settings = _settings(ctx.options)
-    for omega in lo + (hi - lo) * (np.arange(seeds.scan_points) + 0.5) / seeds.scan_points:
+    grid = lo + (hi - lo) * (np.arange(seeds.scan_points) + 0.5) / seeds.scan_points
+    extra = [w for w in seeds.scan_frequencies if lo <= w <= hi]
+    for omega in np.concatenate([grid, extra]):
         for scale in seeds.scan_scales:
             if ctx.stopped():
                 return

@@ -30,8 +30,8 @@ def cmd_trace(args, stop):
     if args.period and args.period > 1:
         from .orbits import cmd_trace_period
         return cmd_trace_period(args, stop)
-    if args.scan is not None:
-        raise UsageError("--scan goes with --period N > 1")
+    if args.scan is not None or args.scan_at:
+        raise UsageError("--scan and --scan-at go with --period N > 1")
     check_output(args.output)
     api.load_config(args.config)  # validate before anything else
     b = run_branch(lambda st: api.trace(args.config, harmonics=args.harmonics, period=args.period,

@@ -49,7 +49,8 @@ def cmd_trace_period(args, stop):
     from ..options import SeedOptions
     check_output(args.output)
     api.load_config(args.config)
-    seeds = SeedOptions() if args.scan is None else SeedOptions(scan_points=args.scan)
+    scan = {} if args.scan is None else {"scan_points": args.scan}
+    seeds = SeedOptions(**scan, scan_frequencies=tuple(args.scan_at or ()))
     out = api.period_branches(args.config, args.period, seed_options=seeds, should_stop=stop,
                               harmonics=args.harmonics, omega_min=args.omega_min, omega_max=args.omega_max)
     if len(out) == 1:

@@ -68,6 +68,8 @@ def _continuation_commands(sub):
     t.add_argument("--resume", metavar="FILE", help="continue the stored branch of FILE from its last point")
     t.add_argument("--scan", type=int, metavar="K", help="with --period N > 1: start-scan frequencies "
                    "(default SeedOptions.scan_points; 0: seed from period doublings and landings only)")
+    t.add_argument("--scan-at", type=_positive_float, nargs="+", metavar="W",
+                   help="with --period N > 1: further start-scan frequencies (e.g. where a time integration found one)")
     t.add_argument("--isolas", action="store_true",
                    help="also search for isolated closed branches (one amplitude scan per frequency, slower)")
 

@@ -90,12 +90,16 @@ class SeedOptions(_Options):
     scan_scales : tuple of float
         ... from each of these multiples of the period-1 orbit's state there (0: from rest;
         default (0.0, 1.5)).
+    scan_frequencies : tuple of float
+        Further frequencies of the start scan, e.g. where a time integration found a subharmonic
+        (default none); those outside the window are skipped.
     landings : bool
         Also seed from the landing analysis of the period-1 branch (default True).
     """
 
     scan_points: int = 8
     scan_scales: tuple = (0.0, 1.5)
+    scan_frequencies: tuple = ()
     landings: bool = True
 
     def __post_init__(self):
@@ -103,4 +107,7 @@ class SeedOptions(_Options):
         scales = tuple(float(s) for s in self.scan_scales)
         check("seed.scan_scales", self.scan_scales, all(s >= 0 for s in scales), "use multiples >= 0")
         object.__setattr__(self, "scan_scales", scales)
+        freqs = tuple(float(w) for w in self.scan_frequencies)
+        check("seed.scan_frequencies", self.scan_frequencies, all(w > 0 for w in freqs), "use frequencies > 0")
+        object.__setattr__(self, "scan_frequencies", freqs)
         flag("seed.landings", self.landings)
