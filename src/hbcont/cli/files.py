@@ -1,13 +1,15 @@
 """The commands that read and write files: study, info, plot."""
 from __future__ import annotations
 
+import contextlib
 import json
 import time
 from pathlib import Path
 
 from ..errors import InputError
+from .cluster import dask_client
 from .runtime import atomic_savefig, check_output, Failure, Interrupted, UsageError
-from .text import text_summary
+from .text import short_message, text_summary
 
 
 def cmd_study(args, stop):
@@ -31,13 +33,18 @@ def cmd_study(args, stop):
                        output)
             saved["t"] = time.monotonic()
 
-    res = study(spec, workers=args.workers, should_stop=stop, resume=resume, on_case=on_case)
+    if args.scheduler and args.workers:
+        raise UsageError("--workers sets the local process pool; with --scheduler the cluster has its workers")
+    with contextlib.ExitStack() as stack:
+        client = stack.enter_context(dask_client(args.scheduler)) if args.scheduler else None
+        res = study(spec, workers=args.workers, client=client, should_stop=stop, resume=resume, on_case=on_case,
+                    progress=args.progress)
     save_study(res, output)
     n = len(spec.cases)
     print(f"study {args.study}: {len(res.done)} of {n} cases done, {len(res.failed)} failed, "
           f"{len(res.missing)} not run -> {output}")
     for name in res.failed:
-        print(f"  {name}: failed: {res.cases[name].error}")
+        print(f"  {name}: failed: {short_message(res.cases[name].error)}")
     if res.interrupted:
         raise Interrupted(f"study interrupted by signal {stop.signal}; {len(res.cases)} of {n} cases saved to "
                            f"{output}; continue with: hbcont study {args.study} -o {output} --resume")
@@ -80,14 +87,15 @@ def cmd_info(args, stop):
 
 
 def cmd_plot(args, stop):
-    """``hbcont plot FILE -o FIG``: plot the branches of a file (or of every case of a study file)."""
+    """``hbcont plot FILE -o FIG``: the branches of a file; a study file's cases; fold curves in (Omega, param)."""
     from ..io.hdf5 import load_all
-    from ..plotting import plot_branches
+    from ..plotting import plot_branches, plot_fold_curves, plot_study
     import matplotlib
     matplotlib.use("Agg")
     check_output(args.output, (".png", ".pdf", ".svg"))
     branches = load_all(args.file)
-    if not branches:
+    study = not branches
+    if study:
         branches = study_branches(args.file)
     if not branches:
         raise InputError("file", args.file, "holds no branches to plot")
@@ -96,12 +104,27 @@ def cmd_plot(args, stop):
         if missing:
             raise InputError("--branch", missing[0], f"the file holds branches {list(branches)}")
         branches = {n: branches[n] for n in args.branch}
+    quantities = args.quantity or ["amplitude"]
+    title = Path(args.file).name
     try:
-        fig, _ = plot_branches(branches, args.quantity, db=args.db, title=Path(args.file).name)
+        if all(b.kind == "fold-curve" for b in branches.values()) and not args.quantity:
+            fig, _ = plot_fold_curves(branches, title=f"{title}: folds in (Omega, parameter), cusps marked")
+        elif study:
+            fig, _ = plot_study(_one_per_case(branches), quantities, db=args.db, zoom=args.zoom, title=title)
+        else:
+            fig, _ = plot_branches(branches, quantities, db=args.db, zoom=args.zoom, title=title)
     except ValueError as exc:
-        raise InputError("--quantity", args.quantity, str(exc)) from None
+        raise InputError("--quantity", ",".join(quantities), str(exc)) from None
     atomic_savefig(fig, Path(args.output))
     print(f"wrote {args.output}")
+
+
+def _one_per_case(branches: dict) -> dict:
+    """Study branches labelled by their case alone when every case has one branch."""
+    cases = [label.rsplit(" ", 1)[0] for label in branches]
+    if len(set(cases)) == len(cases):
+        return dict(zip(cases, branches.values()))
+    return branches
 
 
 def study_branches(path) -> dict:
@@ -131,3 +154,21 @@ def study_branches(path) -> dict:
     return out
 
 
+
+
+def cmd_export(args, stop):
+    """``hbcont export FILE --csv DIR``: every branch (of every case of a study file) as CSV files."""
+    from ..io.csv_export import export_csv
+    from ..io.hdf5 import load_all
+    if Path(args.csv).exists() and not Path(args.csv).is_dir():
+        raise UsageError(f"--csv {args.csv}: exists and is not a folder")
+    branches = load_all(args.file) or study_branches(args.file)
+    if not branches:
+        raise InputError("file", args.file, "holds no branches to export")
+    try:
+        written = export_csv(branches, args.csv)
+    except ValueError as exc:
+        raise InputError("file", args.file, str(exc)) from None
+    print(f"wrote {len(written)} CSV files to {args.csv} ({len(branches)} branches)")
+    for p in written:
+        print(f"  {p.name}")
