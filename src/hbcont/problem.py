@@ -80,7 +80,7 @@ def build_system(config, *, method: str | None = None, time_samples: int | None 
         ``"paper"``: the paper's closed-form first harmonic (ship, H = 1 only).
     time_samples : int, optional
         N of the AFT grid (``HBOptions.time_samples``).
-    quadrature : {"auto", "uniform", "zero-crossing"}
+    quadrature : {"auto", "uniform", "zero-crossing", "closed-form"}
         ``HBOptions.quadrature``.
     options : HBOptions, optional
         All discretisation settings (``time_samples`` and ``quadrature`` override it).

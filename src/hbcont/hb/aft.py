@@ -26,6 +26,8 @@ import numpy as np
 from ..errors import InputError
 from ..options import HBOptions
 from .basis import HarmonicBasis
+from ..models.nonlinear import PowerLaw
+from .polynomial_force import PiecewisePolynomialForce, is_even_integer
 from .zero_crossing import ZeroCrossingQuadrature
 
 
@@ -290,8 +292,11 @@ def make_quadrature(basis: HarmonicBasis, law, options: HBOptions = HBOptions())
     """The quadrature for ``law`` chosen by ``options.quadrature``.
 
     ``"auto"``: exact for linear laws (degree 1), the minimal uniform AFT for other
-    polynomial laws, zero-crossing Gauss–Jacobi otherwise; ``"uniform"`` forces the
-    N-point AFT, ``"zero-crossing"`` the piecewise quadrature.
+    polynomial laws, the closed form between the zero crossings for power laws with an
+    even integer exponent (:class:`~hbcont.hb.polynomial_force.PiecewisePolynomialForce`,
+    exact to rounding), zero-crossing Gauss–Jacobi otherwise; ``"uniform"`` forces the
+    N-point AFT, ``"zero-crossing"`` the piecewise quadrature, ``"closed-form"`` the
+    closed form (even integer exponents only).
 
     Parameters
     ----------
@@ -305,13 +310,14 @@ def make_quadrature(basis: HarmonicBasis, law, options: HBOptions = HBOptions())
 
     Returns
     -------
-    LinearLaw, UniformAFT or ZeroCrossingQuadrature
+    LinearLaw, UniformAFT, PiecewisePolynomialForce or ZeroCrossingQuadrature
         All with the methods of :class:`hbcont._typing.Quadrature`.
 
     Raises
     ------
     InputError
-        For an unknown ``options.quadrature``.
+        For an unknown ``options.quadrature``, or ``"closed-form"`` for a law that is not a
+        power law with an even integer exponent.
 
     Examples
     --------
@@ -332,6 +338,12 @@ def make_quadrature(basis: HarmonicBasis, law, options: HBOptions = HBOptions())
         return UniformAFT(basis, law, minimal=False)
     if method == "auto" and law.smooth:
         return UniformAFT(basis, law)
+    closed = isinstance(law, PowerLaw) and is_even_integer(law.exponent)
+    if method == "closed-form" or (method == "auto" and closed):
+        if not closed:
+            raise InputError("quadrature", method, "the closed form needs a power law with an even integer "
+                             "exponent; use 'auto' or 'zero-crossing'")
+        return PiecewisePolynomialForce(basis, law, options)
     if method in ("auto", "zero-crossing"):
         return ZeroCrossingQuadrature(basis, law, options)
-    raise InputError("quadrature", method, "use 'auto', 'uniform' or 'zero-crossing'")
+    raise InputError("quadrature", method, "use 'auto', 'uniform', 'zero-crossing' or 'closed-form'")

@@ -7,7 +7,7 @@ from ..checks import check, count, positive
 from .base import _Options
 
 #: the quadratures of :func:`hbcont.hb.aft.make_quadrature`
-QUADRATURES = ("auto", "uniform", "zero-crossing")
+QUADRATURES = ("auto", "uniform", "zero-crossing", "closed-form")
 
 
 @dataclass(frozen=True)
@@ -24,7 +24,10 @@ class HBOptions(_Options):
     quadrature : {"auto", "uniform", "zero-crossing"}
         How force laws are integrated (:func:`hbcont.hb.aft.make_quadrature`): "auto"
         (default) is exact for linear laws, the minimal uniform grid for polynomial
-        laws, the zero-crossing Gauss–Jacobi quadrature otherwise.
+        laws, the closed form between zero crossings for even integer power laws
+        (u|u|, u|u|^3, ...: :mod:`hbcont.hb.polynomial_force`), the zero-crossing
+        Gauss–Jacobi quadrature otherwise; "closed-form" forces the closed form (even
+        integer exponents only).
     nodes : int
         Gauss–Jacobi nodes per interval between zero crossings; 0 (default) takes
         ``max(min_nodes, nodes_per_harmonic H)``.
@@ -35,6 +38,13 @@ class HBOptions(_Options):
     zero_step : float
         A zero is converged when the Newton step in the phase is below ``zero_step / sqrt(H)``
         (default 1e-8: the next error is about H step^2, i.e. 1e-16).
+    closed_form_zero_tol : float
+        The closed form accepts a zero crossing when its next Newton step is below this
+        [rad] (default 1e-8: a zero error delta changes the Jacobian by about 4 delta^2
+        relative, the force by O(delta^3), measured on the ship's orbits).
+    closed_form_polish : int
+        Newton steps of the closed form's zero search before the safeguarded Newton of the
+        Gauss–Jacobi quadrature takes over (default 6).
     slope_floor : float
         Where a one-signed power law with exponent < 1 has its slope evaluated on the
         grid, |u| is floored at this fraction of max |u| (default 1e-12; the documented
@@ -62,6 +72,8 @@ class HBOptions(_Options):
     nodes_per_harmonic: int = 4
     zero_iterations: int = 40
     zero_step: float = 1e-8
+    closed_form_zero_tol: float = 1e-8
+    closed_form_polish: int = 6
     slope_floor: float = 1e-12
     grazing_threshold: float = 1e-4
     grazing_samples: int = 8192
@@ -74,10 +86,10 @@ class HBOptions(_Options):
         count("hb.time_samples", self.time_samples, 0)
         count("hb.nodes", self.nodes, 0)
         for name in ("min_time_samples", "samples_per_coefficient", "min_nodes", "nodes_per_harmonic",
-                     "zero_iterations", "grazing_samples", "scan_per_decade", "peak_samples_per_harmonic",
+                     "zero_iterations", "closed_form_polish", "grazing_samples", "scan_per_decade", "peak_samples_per_harmonic",
                      "peak_newton"):
             count(f"hb.{name}", getattr(self, name), 1)
-        for name in ("zero_step", "slope_floor", "grazing_threshold", "scan_decades"):
+        for name in ("zero_step", "closed_form_zero_tol", "slope_floor", "grazing_threshold", "scan_decades"):
             positive(f"hb.{name}", getattr(self, name))
         check("hb.quadrature", self.quadrature, self.quadrature in QUADRATURES, f"use one of {list(QUADRATURES)}")
 
