@@ -35,6 +35,7 @@ from hbcont.solvers.newton import newton
 from hbcont.stability import (ShootingOptions, ShootingStatus, crossing_kind, floquet_multipliers_shooting,
                                       locate_stability_change, multiplier_distance, shooting)
 from hbcont.stability.multipliers import point_multipliers
+from hbcont.stability.condensed_points import OK, condensed_multipliers
 from hbcont.options import StabilityOptions
 from hbcont.timedomain import as_ode
 from hbcont.timedomain.integrate import frequency_field, integrate, ivp_settings
@@ -48,6 +49,7 @@ DUFFING_MU_TOL = 1e-6       # measured 6.4e-8 (15x margin: branch points move wi
 SHIP_DISTANCE = 5e-3        # ship: excluded around every located fold / Neimark-Sacker point (in Omega)
 SHIP_OMEGA_MIN = 0.2        # below, the H = 7 orbit is not converged (see the module docstring)
 SHIP_POINTS = 14            # subsample size along each ship branch (runtime)
+CONDENSED_MU_TOL = 1e-6     # condensed Hill (hull receptance, H_s = H) against shooting, largest |mu| (issue 15)
 DUFFING_SHOOT = ShootingOptions(rtol=1e-10, atol=1e-12)   # integration error ~1e-9 << DUFFING_MU_TOL
 TOL = StabilityOptions().tol
 HILL_ONLY = StabilityOptions(method="hill")   # Hill's method at every point (no monodromy route)
@@ -143,9 +145,17 @@ def test_duffing_hill_and_shooting_agree_along_the_branch(duffing_case):
     assert worst < DUFFING_MU_TOL, worst
 
 
+def _condensed(system, x, W):
+    opt = StabilityOptions()
+    psys = system.variational_systems([x], [W], 2 * system.harmonics, mode_cutoff=opt.mode_cutoff)
+    return condensed_multipliers(psys, opt)[0]
+
+
 def _compare_ship(branch, system):
-    """Shooting against the branch's labels (the default StabilityOptions: Hill where its truncated
-    spectrum resolves the system, the HB orbit's monodromy elsewhere) and against Hill alone."""
+    """Shooting against the branch's labels (the default StabilityOptions: Hill through the hull's
+    receptance where its window resolves the isolator, Hill where its truncated spectrum resolves the
+    system, the HB orbit's monodromy elsewhere) and against Hill alone; the condensed multipliers
+    against shooting's in the largest modulus (every compared point is resolved there)."""
     rows = []
     for i in subsample(branch, SHIP_POINTS, SHIP_DISTANCE):
         W = branch.omega[i]
@@ -155,6 +165,10 @@ def _compare_ship(branch, system):
         assert res.hb_error_relative < 1e-4, (W, res.hb_error_relative)
         assert res.is_stable() == bool(branch.stable[i]), (i, W, res.multipliers, branch.multipliers[i])
         assert res.is_stable() == hill_label(point_multipliers(system, x, W, HILL_ONLY)), (i, W)
+        mu, status = _condensed(system, x, W)
+        assert status == OK, (W, status)
+        err = abs(np.max(np.abs(mu)) - np.max(np.abs(res.multipliers)))
+        assert err < CONDENSED_MU_TOL, (W, err)
         rows.append(res)
     return rows
 

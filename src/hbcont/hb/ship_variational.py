@@ -22,6 +22,7 @@ from ..models.nonlinear import PowerLaw
 from ..options import HBOptions
 from .aft import make_quadrature
 from .basis import HarmonicBasis
+from .condensed_hull import GROUP_RTOL, CondensedHull
 from .variational import PeriodicLinearSystem
 
 
@@ -44,6 +45,7 @@ class ShipVariational:
         self.model, self.basis, self.spring, self.damper = model, basis, spring, damper
         self.harmonics = basis.H
         self.period = period
+        self.hull = CondensedHull.from_modes(model.Xi, model.two_zeta_Xi, model.gamma * model.Wc ** 2)
 
     @classmethod
     def at_first_harmonic(cls, model) -> "ShipVariational":
@@ -82,7 +84,8 @@ class ShipVariational:
         PeriodicLinearSystem
             State ``[Delta, q_kept, Delta', q_kept']``; two terms, the spring slope
             k(t) = f_q'(Delta) on Delta and the damper slope c(t) = f_p'(Delta') on
-            Delta'; ``exact`` is set when both slopes are bounded (p, q >= 1).
+            Delta'; ``exact`` is set when both slopes are bounded (p, q >= 1); ``hull`` is the hull at
+            the isolator with every mode, ``hull_groups`` its groups among the kept modes.
         """
         m = self.model
         x = np.asarray(x, dtype=float)
@@ -112,8 +115,9 @@ class ShipVariational:
         R_vel[nd] = 1.0
         hk = self.spring.derivative_harmonics(x, m_max)
         hc = self.damper.derivative_harmonics(wb * (self.basis.D @ x), m_max)
+        groups = self.hull.below(float(np.max(Xi)) * (1.0 + 2.0 * GROUP_RTOL))
         return PeriodicLinearSystem(A0, np.array([Bcol, Bcol]), np.array([R_disp, R_vel]), np.array([hk, hc]),
-                                    float(wb), self._exact_coefficients(x, wb))
+                                    float(wb), self._exact_coefficients(x, wb), self.hull, groups)
 
     def _exact_coefficients(self, x, Omega):
         """theta -> (k(theta), c(theta)) = (f_q'(Delta), f_p'(Delta')) along the orbit, for bounded slopes

@@ -37,6 +37,15 @@ class PeriodicLinearSystem:
         (q = 2: f' = 2|u|) has a slowly converging series, and a monodromy
         integrated through its truncation can be far off; Hill's method uses
         ``h`` (the truncation consistent with the harmonic balance).
+    hull : CondensedHull, optional
+        For a system whose nonlinear forces act on one coordinate of a linear structure (the
+        ship's isolator): the structure's receptance at that coordinate
+        (:class:`hbcont.hb.condensed_hull.CondensedHull`), so that stability can be computed
+        through it with every mode (:mod:`hbcont.stability.condensed`).  Then term 0 of
+        ``h`` is the stiffness on the coordinate and term 1 the damping on its velocity.
+    hull_groups : int
+        The first ``hull_groups`` groups of ``hull`` are reported (the modes of the state, as
+        kept by the mode cutoff).
     """
 
     A0: np.ndarray
@@ -45,6 +54,8 @@ class PeriodicLinearSystem:
     h: np.ndarray
     Omega: float
     exact: object = field(default=None, compare=False, repr=False)
+    hull: object = field(default=None, compare=False, repr=False)
+    hull_groups: int = 0
 
     @property
     def n(self) -> int:

@@ -88,6 +88,27 @@ class StabilityOptions(_Options):
         of its coefficients with h w <= this (default 0.25 rad) ...
     monodromy_min_steps : int
         ... with at least this many steps per (half) period (default 64).
+    condensed : bool
+        With ``method="auto"``: models whose variational system carries the linear structure's
+        receptance at the nonlinear coordinate (the ship's hull at the isolator) get their
+        multipliers through it (:mod:`hbcont.stability.condensed`: Hill's method with window
+        H_s = H and every hull mode, cost independent of the number of modes) wherever it
+        resolves the point; unresolved points (the isolator's eigenfunction reaches the window's
+        edge) go to the monodromy, incomplete ones to the rules above (default True).
+    condensed_edge_tol : float
+        A point is resolved when the isolator's eigenvectors carry at most this fraction of
+        their energy in the two outermost harmonics |j| >= H - 1 of the window (default 1e-4).
+    condensed_copy_edge : float
+        A root whose eigenvector carries more than this in the two outer harmonics is compared with
+        its copies shifted by +-i Omega, and the best resolved is kept (default 1e-8).
+    condensed_tol : float
+        Newton on the condensed determinant is converged when its step is below this times
+        max(1, Omega) (default 1e-11) ...
+    condensed_max_iter : int
+        ... within this many iterations (default 40).
+    condensed_distinct_tol : float
+        Two computed multipliers closer than this (relative) are one exponent found twice, and the
+        point is incomplete (default 1e-6).
     """
 
     method: str = "auto"
@@ -106,8 +127,18 @@ class StabilityOptions(_Options):
     hill_chunk: int = 128
     monodromy_phase_step: float = 0.25
     monodromy_min_steps: int = 64
+    condensed: bool = False
+    condensed_edge_tol: float = 1e-4
+    condensed_copy_edge: float = 1e-8
+    condensed_tol: float = 1e-11
+    condensed_max_iter: int = 40
+    condensed_distinct_tol: float = 1e-6
 
     def __post_init__(self):
+        for name in ("condensed_edge_tol", "condensed_copy_edge", "condensed_tol", "condensed_distinct_tol"):
+            positive(f"stability.{name}", getattr(self, name))
+        count("stability.condensed_max_iter", self.condensed_max_iter, 1)
+        check("stability.condensed", self.condensed, isinstance(self.condensed, bool), "use True or False")
         for name in ("real_tol", "test_real_tol", "monodromy_phase_step"):
             positive(f"stability.{name}", getattr(self, name))
         count("stability.locate_max_iter", self.locate_max_iter, 1)

@@ -3,9 +3,12 @@
 For each solution the variational system (:class:`hbcont.hb.variational.PeriodicLinearSystem`)
 comes from the residual; ``StabilityOptions.method`` picks Hill's method
 (:mod:`hbcont.stability.hill`) or the monodromy of the variational equations
-(:mod:`hbcont.stability.monodromy`) — with ``"auto"`` Hill wherever its truncated spectrum
-resolves the system (the fastest natural frequency of the mean linearised system times
-``hill_margin`` at most (H_s + 1/2) Omega), the monodromy elsewhere.
+(:mod:`hbcont.stability.monodromy`) — with ``"auto"`` and ``condensed=True`` (opt-in), for the
+ship, Hill's method through the hull's receptance (:mod:`hbcont.stability.condensed`: window
+H_s = H, every hull mode) wherever that window resolves the isolator and the monodromy where it
+does not; otherwise Hill wherever its
+truncated spectrum resolves the system (the fastest natural frequency of the mean linearised
+system times ``hill_margin`` at most (H_s + 1/2) Omega), the monodromy elsewhere.
 """
 from __future__ import annotations
 
@@ -14,6 +17,7 @@ import numpy as np
 from ..errors import InputError
 from ..options import StabilityOptions
 from .hill import floquet_exponents_batch, floquet_multipliers
+from .condensed_points import OK, UNRESOLVED, condensed_multipliers
 from .hill_sorting import multipliers_of
 from .monodromy import fastest_frequency, mean_matrix, monodromy_multipliers
 
@@ -95,6 +99,32 @@ def _monodromy(psys, options: StabilityOptions):
                                  min_steps=options.monodromy_min_steps)
 
 
+def _condensed(system, systems, options: StabilityOptions) -> dict:
+    """Multipliers through the hull's receptance where ``"auto"`` uses it (:mod:`hbcont.stability.condensed`).
+
+    For ``method="auto"`` with ``options.condensed``, orbits of at least ``monodromy_min_harmonics``
+    harmonics and systems that carry a hull: index -> multipliers of the resolved points, and the
+    monodromy's for the unresolved ones (the window cannot hold the isolator's eigenfunction, so
+    no Hill window of that size is trusted there), and for the incomplete ones (two Newton runs met
+    the same exponent: near folds and internal resonances) Hill's method on the full state with the
+    same window H_s = H, whose spectrum the condensed problem reproduces, so that no method change
+    along a branch moves a multiplier across the unit circle.
+    """
+    if options.method != "auto" or not options.condensed or options.harmonics is not None \
+            or system.harmonics < options.monodromy_min_harmonics:
+        return {}
+    idx = [i for i, ps in enumerate(systems) if ps.hull is not None]
+    out = {}
+    for i, (mu, status) in zip(idx, condensed_multipliers([systems[i] for i in idx], options)):
+        if status == OK:
+            out[i] = mu
+        elif status == UNRESOLVED:
+            out[i] = _monodromy(systems[i], options)
+        else:
+            out[i] = floquet_multipliers(systems[i], system.harmonics, options.sorting)
+    return out
+
+
 def points_multipliers(system, xs, lams, options: StabilityOptions, should_stop=None):
     """Floquet multipliers of many solutions ``(x_i, lam_i)``: a list of arrays, largest modulus first.
 
@@ -130,9 +160,13 @@ def points_multipliers(system, xs, lams, options: StabilityOptions, should_stop=
     out = [None] * len(xs)
     groups = {}
     systems = system.variational_systems(xs, lams, 2 * H, mode_cutoff=options.mode_cutoff) if len(xs) else []
+    done = _condensed(system, systems, options)
     for i, psys in enumerate(systems):
         if should_stop is not None and should_stop():
             return None
+        if i in done:
+            out[i] = done[i]
+            continue
         Hs = hill_harmonics(system, options, psys.n)
         if choose_method(system, psys, Hs, options) == "monodromy":
             out[i] = _monodromy(psys, options)
@@ -189,6 +223,9 @@ def point_multipliers(system, x, lam, options: StabilityOptions):
     check_options(options)
     H = system.harmonics if options.harmonics is None else options.harmonics
     psys = system.variational_system(x, lam, 2 * H, mode_cutoff=options.mode_cutoff)
+    done = _condensed(system, [psys], options)
+    if done:
+        return done[0]
     Hs = hill_harmonics(system, options, psys.n)
     if choose_method(system, psys, Hs, options) == "monodromy":
         return _monodromy(psys, options)
