@@ -107,8 +107,9 @@ def _condensed(system, systems, options: StabilityOptions) -> dict:
     monodromy's for the unresolved ones (the window cannot hold the isolator's eigenfunction, so
     no Hill window of that size is trusted there), and for the incomplete ones (two Newton runs met
     the same exponent: near folds and internal resonances) Hill's method on the full state with the
-    same window H_s = H, whose spectrum the condensed problem reproduces, so that no method change
-    along a branch moves a multiplier across the unit circle.
+    same window H_s = H, whose spectrum the condensed problem reproduces, where that window resolves
+    the kept modes (:func:`choose_method`), else the monodromy: with many kept modes full-state Hill
+    at H_s = H has spurious large multipliers (copies of the fast hull modes).
     """
     if options.method != "auto" or not options.condensed or options.harmonics is not None \
             or system.harmonics < options.monodromy_min_harmonics:
@@ -119,6 +120,8 @@ def _condensed(system, systems, options: StabilityOptions) -> dict:
         if status == OK:
             out[i] = mu
         elif status == UNRESOLVED:
+            out[i] = _monodromy(systems[i], options)
+        elif choose_method(system, systems[i], system.harmonics, options) == "monodromy":
             out[i] = _monodromy(systems[i], options)
         else:
             out[i] = floquet_multipliers(systems[i], system.harmonics, options.sorting)
