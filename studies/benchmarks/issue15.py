@@ -12,7 +12,8 @@ folds, the bifurcation list and the largest multiplier modulus per point; the dr
 variant with ``before``: max |Delta Omega| of the folds, max |Delta max|mu|| (when the two branches
 have the same points), and whether the bifurcation lists (kind, Omega to 1e-10) are identical.
 Prints JSON (the run of the issue-15 note: issue15_ship.json with --repeats 1 and the five ship cases,
-issue15_duffing.json with --repeats 5 and the two Duffing cases).
+issue15_duffing.json with --repeats 5 and the two Duffing cases; issue15_ship2.json the four 3 / 300-mode
+cases again after the fix of the condensed route's incomplete points, commit bad0338).
 """
 from __future__ import annotations
 
