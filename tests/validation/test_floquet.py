@@ -186,6 +186,23 @@ def test_flexible_ship_q2_hill_and_shooting_agree(flexible_case):
     assert len(rows) == SHIP_POINTS
 
 
+def test_condensed_multipliers_in_the_neimark_sacker_band_agree_with_shooting(flexible_case):
+    """Inside the unstable band between the NS points (|mu| up to 1.5) the condensed problem gives
+    shooting's largest |mu| to 1e-6 (measured 9e-8 at Omega = 1.301), where the HB-orbit monodromy is
+    2.6e-4 off; this is the evidence for the condensed route with 300 modes (docs/stability.md)."""
+    branch, system = flexible_case
+    band = [i for i in range(len(branch)) if 1.285 <= branch.omega[i] <= 1.305 and not branch.stable[i]]
+    assert band
+    for i in (band[0], band[-1]):
+        W = branch.omega[i]
+        x = system.from_coefficients(branch.coefficients[i])
+        res = shooting(system, x, W)
+        assert res.converged, res.message
+        mu, status = _condensed(system, x, W)
+        assert status == OK and np.max(np.abs(mu)) > 1.0 + TOL
+        assert abs(np.max(np.abs(mu)) - np.max(np.abs(res.multipliers))) < CONDENSED_MU_TOL, W
+
+
 def test_flexible_ship_neimark_sacker_points_confirmed_by_shooting(flexible_case):
     branch, system = flexible_case
     ns = [r for r in branch.bifurcations.rows() if r["kind"] == "neimark-sacker"]
