@@ -11,6 +11,7 @@ import math
 import numbers
 
 from .errors import InputError
+from .limits import MAX_FREQUENCY, MIN_FREQUENCY
 
 
 def check(name: str, value, ok: bool, allowed: str) -> None:
@@ -270,5 +271,114 @@ def fraction(name: str, value, low_open: bool = True) -> float:
     return v
 
 
+
+
+
+def frequency(name: str, value) -> float:
+    """``value`` as a frequency in the accepted window [MIN_FREQUENCY, MAX_FREQUENCY] (:mod:`hbcont.limits`).
+
+    Parameters
+    ----------
+    name : str
+        The field named in the message (a config key or an argument).
+    value : object
+        The value to check.
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    InputError
+        For a non-number, a bool, a non-finite value or one outside the window.
+    """
+    allowed = f"use a frequency from {MIN_FREQUENCY:g} to {MAX_FREQUENCY:g}"
+    v = real(name, value, allowed)
+    check(name, value, MIN_FREQUENCY <= v <= MAX_FREQUENCY, allowed)
+    return v
+
+
+def callback(name: str, value):
+    """``value`` if it is None or callable (``should_stop``, ``on_case``).
+
+    Parameters
+    ----------
+    name : str
+        The argument named in the message.
+    value : object
+
+    Returns
+    -------
+    callable or None
+
+    Raises
+    ------
+    InputError
+        For anything else.
+    """
+    check(name, type(value).__name__, value is None or callable(value), "pass a function (or None)")
+    return value
+
+
+def path_like(name: str, value):
+    """``value`` as a :class:`pathlib.Path` (a non-empty ``str`` or ``os.PathLike`` without NUL characters).
+
+    Parameters
+    ----------
+    name : str
+        The argument named in the message.
+    value : object
+
+    Returns
+    -------
+    pathlib.Path
+
+    Raises
+    ------
+    InputError
+        For another type, an empty path or one with a NUL character.
+    """
+    import os
+    from pathlib import Path
+
+    ok = isinstance(value, (str, os.PathLike))
+    text = os.fspath(value) if ok else ""
+    check(name, value if ok else type(value).__name__, ok and isinstance(text, str) and bool(text) and "\0" not in text,
+          "give a file path (a non-empty str or Path)")
+    return Path(text)
+
+
+def nesting(name: str, value, max_depth: int) -> None:
+    """Check that the dicts and lists in ``value`` nest at most ``max_depth`` levels (``value`` itself is level 1).
+
+    Iterative, so that a 50 000-deep TOML array is refused instead of exhausting the stack.
+
+    Parameters
+    ----------
+    name : str
+        The field named in the message.
+    value : object
+    max_depth : int
+
+    Raises
+    ------
+    InputError
+        When the nesting is deeper.
+    """
+    stack = [(value, 1)]
+    while stack:
+        v, depth = stack.pop()
+        if isinstance(v, dict):
+            items = list(v.values())
+        elif isinstance(v, (list, tuple)):
+            items = list(v)
+        else:
+            continue
+        check(name, f"nested {depth} levels deep", depth <= max_depth,
+              f"tables and arrays may nest at most {max_depth} levels")
+        stack.extend((x, depth + 1) for x in items)
+
+
 __all__ = ["check", "real", "integer", "positive", "nonnegative", "positive_or_inf", "count", "flag", "choice",
-           "fraction"]
+           "fraction", "frequency", "callback", "path_like", "nesting"]

@@ -8,13 +8,14 @@ value and what is allowed.
 """
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .checks import integer, real
+from .checks import frequency, integer, nesting, real
 from .config_keys import MODELS, SECTIONS, Key
 from .errors import InputError
+from .limits import MAX_NESTING
+from .textinput import read_text_file, read_toml
 
 # --------------------------------------------------------------- validators
 
@@ -210,6 +211,7 @@ def parse_config(data: dict, *, text: str = "", source: str = "<dict>") -> Confi
     """
     if not isinstance(data, dict):
         raise InputError("config", type(data).__name__, "expected a table of sections")
+    nesting("config", data, MAX_NESTING)
     model = data.get("model", "ship")
     if not isinstance(model, str) or model not in SECTIONS:
         raise InputError("model", model, f"use one of {list(MODELS)}")
@@ -221,6 +223,8 @@ def parse_config(data: dict, *, text: str = "", source: str = "<dict>") -> Confi
     sections = {name: _section(data, name, keys) for name, keys in schema.items()}
     text = text or to_toml(data)
     a = sections["analysis"]
+    for k in ("omega_min", "omega_max"):
+        frequency(f"analysis.{k}", a[k])
     if a["omega_min"] >= a["omega_max"]:
         raise InputError("analysis.omega_min", a["omega_min"],
                          f"must be below analysis.omega_max = {a['omega_max']}")
@@ -263,11 +267,8 @@ def config_from_text(text: str, source: str = "<text>") -> Config:
     InputError
         A TOML syntax error, or any of the errors of :func:`parse_config`.
     """
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError("config", source, f"TOML syntax error: {exc}") from None
-    return parse_config(data, text=text, source=source)
+    return parse_config(read_toml(text, "config", source), text=text, source=source)
+
 
 
 def load_config(source) -> Config:
@@ -296,13 +297,7 @@ def load_config(source) -> Config:
     if not isinstance(source, (str, Path)):
         raise InputError("config", type(source).__name__, "give a path to a TOML file, a dict of sections or a Config")
     path = Path(source)
-    if not path.is_file():
-        raise InputError("config", str(source), "no such file; give the path of a TOML config")
-    try:
-        text = path.read_text(encoding="utf-8")
-    except UnicodeDecodeError:
-        raise InputError("config", str(path), "not a UTF-8 text file; give a TOML config") from None
-    return config_from_text(text, str(path))
+    return config_from_text(read_text_file(path, "config", "TOML config"), str(path))
 
 
 def to_toml(data: dict) -> str:

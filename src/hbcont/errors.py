@@ -44,11 +44,89 @@ class InputError(ValueError):
         self.field = field
         self.value = value
         self.allowed = allowed
-        super().__init__(f"{field}: {value!r} is not allowed; {allowed}")
+        super().__init__(f"{one_line(str(field), 2 * QUOTE_LIMIT)}: {quote(value)} is not allowed; "
+                         f"{one_line(str(allowed), ALLOWED_LIMIT)}")
+
+
+#: characters of a rejected value quoted in a message; a longer quote is cut in the middle
+QUOTE_LIMIT = 80
+#: characters of the "what is allowed" part (it can list a file's branch names)
+ALLOWED_LIMIT = 2000
+
+
+def _clip(text: str, limit: int) -> str:
+    if len(text) <= limit:
+        return text
+    half = max(limit // 2 - 2, 1)
+    return f"{text[:half]} ... {text[-half:]}"
+
+
+def one_line(text: str, limit: int = QUOTE_LIMIT) -> str:
+    """``text`` made printable on one line (control characters escaped) and cut to about ``limit`` characters.
+
+    Parameters
+    ----------
+    text : str
+    limit : int
+        Longest result (default :data:`QUOTE_LIMIT`); the middle of a longer text is replaced by `` ... ``.
+
+    Returns
+    -------
+    str
+    """
+    span = 4 * limit
+    text = text[:span] + text[-span:] if len(text) > 2 * span else text
+    if not text.isprintable():
+        text = "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+    return _clip(text, limit)
+
+
+def quote(value, limit: int = QUOTE_LIMIT) -> str:
+    """``repr(value)`` on one line, at most about ``limit`` characters (a 5 MB value is not echoed).
+
+    Parameters
+    ----------
+    value : object
+    limit : int
+        Longest quote (default :data:`QUOTE_LIMIT`).
+
+    Returns
+    -------
+    str
+    """
+    span = 4 * limit
+    if isinstance(value, (str, bytes)) and len(value) > 2 * span:
+        value = value[:span] + value[-span:]
+    try:
+        text = repr(value)
+    except (RecursionError, ValueError):
+        text = f"<{type(value).__name__} nested too deeply>"
+    return one_line(text, limit)
 
 
 class FileFormatError(InputError):
     """An HDF5 file that is not an hbcont file, or has a wrong schema."""
+
+
+class InvalidFileError(FileFormatError):
+    """An hbcont HDF5 file whose content breaks the schema (``docs/hdf5.md``): refused before its data is read.
+
+    The message is ``FILE: not a valid hbcont file: <what, where>``.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+    what : str
+        What is wrong and where (an object path in the file).
+    """
+
+    def __init__(self, path, what: str):
+        self.field = str(path)
+        self.value = what
+        self.allowed = "not a valid hbcont file"
+        ValueError.__init__(self, f"{one_line(str(path), 2 * QUOTE_LIMIT)}: not a valid hbcont file: "
+                                  f"{one_line(what, ALLOWED_LIMIT)}")
 
 
 class ConvergenceError(RuntimeError):
@@ -160,6 +238,7 @@ class SteadyStateStatus(enum.Enum):
     SUBHARMONIC = "subharmonic"
     MAX_PERIODS = "max-periods"
     INTEGRATION_FAILED = "integration-failed"
+    INTERRUPTED = "interrupted"
 
     @property
     def success(self) -> bool:
@@ -168,7 +247,9 @@ class SteadyStateStatus(enum.Enum):
 
     @property
     def termination(self) -> Termination:
-        """The branch termination of this outcome (``converged`` is ``reached-end``)."""
+        """The branch termination of this outcome (``converged`` is ``reached-end``, ``interrupted`` ``user-stop``)."""
+        if self is SteadyStateStatus.INTERRUPTED:
+            return Termination.USER_STOP
         return Termination.REACHED_END if self is SteadyStateStatus.CONVERGED else Termination(self.value)
 
     @property
@@ -190,6 +271,7 @@ _STEADY_STATE_STATUS_ADVICE = {
         "the response is not periodic with the forcing period (subharmonic, quasi-periodic or chaotic)"
     ),
     SteadyStateStatus.INTEGRATION_FAILED: "tighten rtol/atol, set max_step, or use method='Radau'",
+    SteadyStateStatus.INTERRUPTED: "stopped by the user (interrupt or callback) before the response was steady",
 }
 
 
@@ -199,6 +281,7 @@ class RampStatus(enum.Enum):
     COMPLETED = "completed"
     SETTLE_FAILED = "settle-failed"
     INTEGRATION_FAILED = "integration-failed"
+    INTERRUPTED = "interrupted"
 
     @property
     def success(self) -> bool:
@@ -207,7 +290,9 @@ class RampStatus(enum.Enum):
 
     @property
     def termination(self) -> Termination:
-        """The branch termination of this outcome (``completed`` is ``reached-end``)."""
+        """The branch termination of this outcome (``completed`` is ``reached-end``, ``interrupted`` ``user-stop``)."""
+        if self is RampStatus.INTERRUPTED:
+            return Termination.USER_STOP
         return Termination.REACHED_END if self is RampStatus.COMPLETED else Termination(self.value)
 
     @property
@@ -223,6 +308,7 @@ _RAMP_STATUS_ADVICE = {
         "or pass initial_state (e.g. state_from_hb of a harmonic-balance solution)"
     ),
     RampStatus.INTEGRATION_FAILED: "tighten rtol/atol, set max_step, or use method='Radau'",
+    RampStatus.INTERRUPTED: "stopped by the user (interrupt or callback); the windows recorded so far are kept",
 }
 
 

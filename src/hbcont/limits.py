@@ -10,3 +10,14 @@ MAX_EXPONENT = 10.0
 MAX_PERIOD = 12
 #: the largest AFT time grid (samples per period)
 MAX_TIME_SAMPLES = 2 ** 20
+#: the frequency window every entry point accepts (Omega: nondimensional for the ship, the model's own unit else)
+MIN_FREQUENCY = 1e-6
+MAX_FREQUENCY = 1e6
+#: the most grid points of a naive sweep ((omega_max - omega_min) / step)
+MAX_SWEEP_POINTS = 10 ** 6
+#: the largest continuation step budget (analysis.max_steps, ContinuationOptions.max_steps)
+MAX_CONTINUATION_STEPS = 10 ** 7
+#: the most forcing cycles of a time-domain ramp (its duration over the forcing period)
+MAX_RAMP_WINDOWS = 10 ** 6
+#: the deepest nesting of tables and arrays in a config or study file (a section table is level 2)
+MAX_NESTING = 16

@@ -25,7 +25,7 @@ SRC = Path(__file__).resolve().parents[2] / "src" / "hbcont"
 
 #: bottom to top; "" is the package facade hbcont/__init__.py, which may import anything
 LAYERS = [
-    {"_version", "limits", "errors", "checks", "options", "_typing", "branch", "config", "config_keys"},
+    {"_version", "limits", "errors", "checks", "options", "_typing", "branch", "config", "config_keys", "textinput"},
     {"solvers"},
     {"models"},
     {"hb"},

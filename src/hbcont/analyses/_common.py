@@ -1,7 +1,7 @@
 """What the drivers share: option-type checks, the continuation options of a config, the failure rule."""
 from __future__ import annotations
 
-from ..checks import check, real
+from ..checks import check, frequency  # noqa: F401  (re-exported: the drivers' frequency check)
 from ..errors import ConvergenceError, InputError
 from ..options import ContinuationOptions
 
@@ -22,30 +22,6 @@ def check_option_types(**pairs):
     for name, (value, cls) in pairs.items():
         if value is not None and not isinstance(value, cls):
             raise InputError(name, type(value).__name__, f"pass a hbcont.options.{cls.__name__} (or None)")
-
-
-def frequency(name: str, value) -> float:
-    """``value`` as a finite frequency > 0.
-
-    Parameters
-    ----------
-    name : str
-        The argument named in the message.
-    value : object
-
-    Returns
-    -------
-    float
-
-    Raises
-    ------
-    InputError
-        For a non-number, a bool, a non-finite value or a value <= 0.
-    """
-    allowed = "use a frequency > 0"
-    v = real(name, value, allowed)
-    check(name, value, v > 0, allowed)
-    return v
 
 
 def choice(name: str, value, options) -> str:

@@ -3,11 +3,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..branch import Branch
-from ..checks import positive
+from ..branch import Branch, validate_name
+from ..checks import callback, check, flag, positive
 from ..config import load_config
 from ..continuation.sweep import natural_sweep
-from ..errors import ConvergenceError
+from ..errors import ConvergenceError, Termination
+from ..limits import MAX_SWEEP_POINTS
 from ..options import NewtonOptions, StabilityOptions, SweepOptions
 from ..postprocess.jumps import jump_table
 from ..problem import build_system
@@ -72,12 +73,21 @@ def sweep(config, direction: str = "up", step: float | None = None, *, name: str
         positive("step", step)
     check_option_types(options=(options, SweepOptions), newton_options=(newton_options, NewtonOptions),
                        stability_options=(stability_options, StabilityOptions))
+    callback("should_stop", should_stop)
+    flag("stability", stability)
+    flag("raise_on_failure", raise_on_failure)
+    if name is not None:
+        validate_name(name)
     cfg = load_config(config).with_overrides(**overrides)
     a = cfg.analysis
     opts = options or SweepOptions()
     opts = opts.replace(step=float(step if step is not None else (a["sweep_step"] if options is None else opts.step)))
-    system = build_system(cfg)
     lo, hi = a["omega_min"], a["omega_max"]
+    points = (hi - lo) / opts.step
+    check("step" if step is not None else "analysis.sweep_step", opts.step, points <= MAX_SWEEP_POINTS,
+          f"the sweep from {lo:g} to {hi:g} would have {points:.3g} points; use a step >= "
+          f"{(hi - lo) / MAX_SWEEP_POINTS:.3g} (at most {MAX_SWEEP_POINTS} points)")
+    system = build_system(cfg)
     start, end = (lo, hi) if direction == "up" else (hi, lo)
     result = natural_sweep(system, start, end, options=opts, newton_options=newton_options or NewtonOptions(),
                            should_stop=should_stop)
@@ -91,9 +101,17 @@ def sweep(config, direction: str = "up", step: float | None = None, *, name: str
         branch.jumps = jump_table(result.jumps, branch.amplitude)
         if stability:
             sopts = stability_options or StabilityOptions()
-            mus = points_multipliers(system, list(result.x), result.lam, sopts)
-            branch.arrays["stable"] = np.array([is_stable(m, sopts) for m in mus])
-            branch.arrays["multipliers"] = stack_multipliers(mus)
+            # an interrupted sweep labels its points (the partial branch is saved with them); a
+            # signal during the labelling of a complete sweep stops it
+            late_stop = None if result.termination is Termination.USER_STOP else should_stop
+            mus = points_multipliers(system, list(result.x), result.lam, sopts, should_stop=late_stop)
+            if mus is None:
+                branch.attrs["message"] += "; stability not computed (interrupted)"
+                if not branch.termination.failed:
+                    branch.termination = Termination.USER_STOP
+            else:
+                branch.arrays["stable"] = np.array([is_stable(m, sopts) for m in mus])
+                branch.arrays["multipliers"] = stack_multipliers(mus)
     if raise_on_failure and result.termination.failed:
         raise ConvergenceError(result.message, partial=branch)
     return branch

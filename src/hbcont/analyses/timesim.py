@@ -3,10 +3,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..branch import Branch
-from ..checks import real
+from ..branch import Branch, validate_name
+from ..checks import callback, real
 from ..config import load_config
-from ..errors import ConvergenceError
+from ..errors import ConvergenceError, SteadyStateStatus
 from ..options import RampOptions, SteadyStateOptions
 from ..problem import build_system
 from ..timedomain.ramp import ramp as time_ramp
@@ -16,7 +16,7 @@ from .point import solve
 
 
 def timesim(config, omega: float, *, harmonics: int | None = None, start: str = "rest",
-            options=None, name: str = "timesim", **overrides) -> Branch:
+            options=None, name: str = "timesim", should_stop=None, **overrides) -> Branch:
     """Time-domain steady state at one frequency, as a one-point Branch of kind ``"timesim"``.
 
     ``start="rest"`` integrates from rest (what the system settles to from
@@ -40,6 +40,9 @@ def timesim(config, omega: float, *, harmonics: int | None = None, start: str = 
         Integrator and convergence settings.
     name : str
         Branch name (default ``"timesim"``).
+    should_stop : callable, optional
+        Polled at every integrator step; True ends the run with ``user-stop`` and a branch
+        without points (``attrs["periods"]``: the periods integrated).
     **overrides
         Other ``[analysis]`` keys.
 
@@ -69,6 +72,8 @@ def timesim(config, omega: float, *, harmonics: int | None = None, start: str = 
     choice("start", start, ("rest", "hb"))
     check_option_types(options=(options, SteadyStateOptions))
     omega = frequency("omega", omega)
+    callback("should_stop", should_stop)
+    validate_name(name)
     cfg = load_config(config).with_overrides(harmonics=harmonics, **overrides)
     H = cfg.analysis["harmonics"]
     system = build_system(cfg)
@@ -76,20 +81,24 @@ def timesim(config, omega: float, *, harmonics: int | None = None, start: str = 
     if start == "hb":
         pts = solve(cfg, omega, stability=False)
         s0 = state_from_hb(system, system.from_coefficients(pts.coefficients[0]), omega)
-    res = steady_state(system.model, omega, harmonics=H, initial_state=s0, options=options or SteadyStateOptions())
+    res = steady_state(system.model, omega, harmonics=H, initial_state=s0, options=options or SteadyStateOptions(),
+                       should_stop=should_stop)
     attrs = dict(system.attrs(), message=res.message, periods=res.periods, order=res.order, start=start,
                  config=cfg.text, harmonics=H)
+    if res.status is SteadyStateStatus.INTERRUPTED:
+        return Branch(name=name, kind="timesim", omega=np.zeros(0), coefficients=np.zeros((0, 0)), attrs=attrs,
+                      termination=res.status.termination)
     obs = {k: np.array([float(v)]) for k, v in res.observables.items()}
     b = Branch(name=name, kind="timesim", omega=np.array([float(omega)]),
                coefficients=np.asarray(res.coefficients, dtype=float).reshape(1, -1), arrays=obs, attrs=attrs,
                termination=res.status.termination)
-    if not res.success:
+    if res.status.termination.failed:
         raise ConvergenceError(res.message, partial=b)
     return b
 
 
 def ramp(config, direction: str = "up", *, rate: float | None = None, name: str | None = None,
-         start: str = "hb", options=None, **overrides) -> Branch:
+         start: str = "hb", options=None, should_stop=None, **overrides) -> Branch:
     """A slow linear frequency ramp from omega_min to omega_max (or back) in the time domain.
 
     Starts (``start="hb"``, default) from the harmonic-balance solution at the
@@ -112,6 +121,9 @@ def ramp(config, direction: str = "up", *, rate: float | None = None, name: str 
         Where the ramp starts (default ``"hb"``).
     options : RampOptions, optional
         Integrator, window and jump-detection settings.
+    should_stop : callable, optional
+        Polled at every integrator step; True ends the ramp with ``user-stop``, keeping the
+        windows recorded so far.
     **overrides
         ``[analysis]`` keys (``omega_min``, ``omega_max``, ``harmonics``, ...).
 
@@ -141,6 +153,9 @@ def ramp(config, direction: str = "up", *, rate: float | None = None, name: str 
     choice("direction", direction, ("up", "down"))
     choice("start", start, ("rest", "hb"))
     check_option_types(options=(options, RampOptions))
+    callback("should_stop", should_stop)
+    if name is not None:
+        validate_name(name)
     cfg = load_config(config).with_overrides(**overrides)
     a = cfg.analysis
     opts = options or RampOptions()
@@ -152,9 +167,9 @@ def ramp(config, direction: str = "up", *, rate: float | None = None, name: str 
     if start == "hb":
         pt = solve(cfg, w0, x0=system.initial_guess(w0), stability=False)
         s0 = state_from_hb(system, system.from_coefficients(pt.coefficients[0]), w0)
-    res = time_ramp(system.model, w0, w1, initial_state=s0, options=opts)
+    res = time_ramp(system.model, w0, w1, initial_state=s0, options=opts, should_stop=should_stop)
     attrs = dict(system.attrs(), config=cfg.text)
     b = res.to_branch(name=name or f"ramp-{direction}", attrs=attrs)
-    if not res.success:
+    if res.status.termination.failed:
         raise ConvergenceError(res.message, partial=b)
     return b

@@ -66,7 +66,7 @@ def cmd_timesim(args, stop):
     check_output(args.output)
     b = run_branch(lambda st: api.timesim(args.config, args.omega, harmonics=args.harmonics,
                                            start="hb" if args.from_hb else "rest",
-                                           name=args.name or "timesim"), args.output, stop, "timesim")
+                                           name=args.name or "timesim", should_stop=st), args.output, stop, "timesim")
     print(f"timesim at Omega = {args.omega:g}: {b.attrs.get('periods')} periods, amplitude {b.amplitude[0]:.6g}, "
           f"{b.termination}; saved to {args.output}")
 
@@ -76,7 +76,7 @@ def cmd_ramp(args, stop):
     check_output(args.output)
     b = run_branch(lambda st: api.ramp(args.config, args.direction, rate=args.rate, name=args.name,
                                         start="rest" if args.from_rest else "hb",
-                                        omega_min=args.omega_min, omega_max=args.omega_max),
+                                        omega_min=args.omega_min, omega_max=args.omega_max, should_stop=st),
                     args.output, stop, "ramp")
     print(one_line(b, args.output))
     for j in b.jumps.rows():

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import json
+import math
 import time
 from pathlib import Path
 
@@ -46,23 +47,40 @@ def cmd_study(args, stop):
                        f"in {output}); the other cases are done")
 
 
+def strict_json(value):
+    """``value`` with every NaN and infinity replaced by None (JSON ``null``), numpy scalars as Python ones.
+
+    Parameters
+    ----------
+    value : object
+        Plain data (dicts, lists, numbers, strings).
+
+    Returns
+    -------
+    object
+    """
+    if isinstance(value, dict):
+        return {str(k): strict_json(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [strict_json(v) for v in value]
+    if hasattr(value, "item") and callable(value.item) and getattr(value, "ndim", 1) == 0:
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
 def cmd_info(args, stop):
     """``hbcont info FILE``: describe an hbcont HDF5 file (``--json`` for machine-readable output)."""
-    from ..io.hdf5 import file_info, load_all
-    from ..io.study_file import is_study_file, load_study
-    info = file_info(args.file)
-    branches = load_all(args.file)
-    data = {"file": args.file, **info, "branches": [b.summary() for b in branches.values()]}
-    study = load_study(args.file) if is_study_file(args.file) else None
-    if study is not None:
-        data["cases"] = [{"name": c.name, "status": c.status, "error": c.error, "overrides": c.overrides,
-                          "seconds": c.seconds, "branches": [b.summary() for b in c.branches]}
-                         for c in study.cases.values()]
+    from ..io.describe import FULL_LIMIT, describe
+    data = describe(args.file, full=True if args.full else None)
     if args.json:
-        print(json.dumps(data, indent=2, default=str))
+        print(json.dumps(strict_json(data), indent=2, default=str, allow_nan=False))
         return
-    print(f"{args.file}: hbcont {info.get('hbcont_version')} schema {info.get('schema_version')} "
-          f"created {info.get('created')}")
+    print(f"{args.file}: hbcont {data.get('hbcont_version')} schema {data.get('schema_version')} "
+          f"created {data.get('created')}")
+    if data["brief"]:
+        print(f"  (more than {FULL_LIMIT} branches: one line each; --full for every summary)")
     for s in data["branches"]:
         print(text_summary(s, indent="  "))
     for c in data.get("cases", []):
@@ -74,14 +92,14 @@ def cmd_info(args, stop):
 
 def cmd_plot(args, stop):
     """``hbcont plot FILE -o FIG``: plot the branches of a file (or of every case of a study file)."""
-    from ..io.hdf5 import load_all
+    from ..io.hdf5 import load_branches
     from ..plotting import plot_branches
     import matplotlib
     matplotlib.use("Agg")
     check_output(args.output, (".png", ".pdf", ".svg"))
-    branches = load_all(args.file)
+    branches = load_branches(args.file, need=(args.quantity, "amplitude", "stable"))
     if not branches:
-        branches = study_branches(args.file)
+        branches = study_branches(args.file, need=(args.quantity, "amplitude", "stable"))
     if not branches:
         raise InputError("file", args.file, "holds no branches to plot")
     if args.branch:
@@ -97,13 +115,15 @@ def cmd_plot(args, stop):
     print(f"wrote {args.output}")
 
 
-def study_branches(path) -> dict:
+def study_branches(path, need=None) -> dict:
     """The branches of every case of a study file, labelled "<case> <branch>".
 
     Parameters
     ----------
     path : str or Path
         An hbcont HDF5 file.
+    need : collection of str, optional
+        Only these per-point datasets are read (default: all).
 
     Returns
     -------
@@ -112,11 +132,11 @@ def study_branches(path) -> dict:
     """
     import copy
 
-    from ..io.study_file import is_study_file, load_study
+    from ..io.study_file import is_study_file, read_study
     if not is_study_file(path):
         return {}
     out = {}
-    for case in load_study(path).cases.values():
+    for case in read_study(path, need=need).cases.values():
         for b in case.branches:
             labelled = copy.copy(b)
             labelled.name = f"{case.name} {b.name}"

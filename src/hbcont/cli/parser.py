@@ -126,6 +126,8 @@ def _file_commands(sub):
     i = sub.add_parser("info", help="describe an hbcont HDF5 file")
     i.add_argument("file")
     i.add_argument("--json", action="store_true", help="machine-readable output")
+    i.add_argument("--full", action="store_true",
+                   help="every branch's full summary also for files with many branches (slower)")
 
     pl = sub.add_parser("plot", help="plot the branches of an HDF5 file")
     pl.add_argument("file")

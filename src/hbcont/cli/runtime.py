@@ -1,7 +1,6 @@
 """What every command shares: the one-line errors, the stop flag, output checks, saving partial results."""
 from __future__ import annotations
 
-import os
 import signal
 from pathlib import Path
 
@@ -52,7 +51,7 @@ class StopFlag:
         return self
 
 
-def check_output(path, suffixes=(".h5", ".hdf5")):
+def check_output(path, suffixes=(".h5", ".hdf5"), option="-o"):
     """Reject an unusable output path before any computation.
 
     Parameters
@@ -62,24 +61,30 @@ def check_output(path, suffixes=(".h5", ".hdf5")):
     suffixes : tuple of str
         Allowed suffixes (default HDF5: ``.h5``, ``.hdf5``); an existing ``.h5``
         output must be an hbcont file, since results are appended to it.
+    option : str
+        The option named in messages (default ``"-o"``).
 
     Raises
     ------
     UsageError
         A directory or a wrong suffix.
+    InputError
+        A FIFO, device or socket; a parent that is not a folder; a folder that is not writable.
     FileFormatError
         An existing output file that is not an hbcont file.
     """
     if path is None:
         return
+    from ..io.safe_write import check_output_path
     p = Path(path)
     if p.is_dir():
         raise UsageError(f"-o {path}: is a directory; give a file name such as {p / 'out.h5'}")
     if p.suffix.lower() not in suffixes:
         raise UsageError(f"-o {path}: use a file name ending in {' or '.join(suffixes)}")
+    check_output_path(p, option)
     if p.exists() and suffixes[0] == ".h5":  # results are appended: the file must be an hbcont file
-        from ..io.hdf5 import _check_file
-        _check_file(p)
+        from ..io.hdf5 import check_file
+        check_file(p)
 
 
 def save_partial(branch, output, config_text=None):
@@ -140,7 +145,7 @@ def run_branch(compute, output, stop: StopFlag, label: str):
 
 
 def atomic_savefig(fig, path: Path):
-    """Save a figure to a temporary sibling and rename it over ``path`` (at :data:`FIGURE_DPI`).
+    """Save a figure through an exclusive temporary sibling renamed over ``path`` (at :data:`FIGURE_DPI`).
 
     Parameters
     ----------
@@ -148,9 +153,8 @@ def atomic_savefig(fig, path: Path):
     path : Path
         Missing parent folders are created.
     """
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}{path.suffix}")
-    fig.savefig(tmp, dpi=FIGURE_DPI)
-    os.replace(tmp, path)
+    from ..io.safe_write import write_atomically
+    fmt = Path(path).suffix.lstrip(".").lower() or None
+    write_atomically(path, lambda fh: fig.savefig(fh, dpi=FIGURE_DPI, format=fmt), h5=False)
 
 

@@ -1,28 +1,32 @@
 """HDF5 storage of branches (layout: ``docs/hdf5.md``, design.md section 4.3).
 
-Files are written atomically: everything goes to a temporary file in the
-target's directory, which is flushed, synced and then renamed over the target
-(``os.replace``), so an interrupted or killed run leaves either the old file or
-the new one, never a corrupt one.  Only plain numeric and string data are
-stored; no pickles.
+Files are written atomically and safely (:mod:`hbcont.io.safe_write`): everything
+goes to an exclusive temporary file in the target's directory, which is flushed,
+synced and then renamed over the target, so an interrupted or killed run leaves
+either the old file or the new one, never a corrupt one; appending happens under
+the output's lock.  Only plain numeric and string data are stored; no pickles.
+Files are read through the validating reader (:mod:`hbcont.io.validate`,
+:mod:`hbcont.io.reader`): a file that breaks the schema is refused before its data
+is read.
 """
 from __future__ import annotations
 
 import datetime as _dt
 import json
-import os
-import shutil
 from pathlib import Path
 
 import h5py
 import numpy as np
 
 from .._version import __version__
-from ..branch import POINT_ARRAYS, Branch, Table, validate_name
+from ..branch import Branch, validate_name
+from ..checks import path_like
 from ..errors import FileFormatError, InputError
+from .reader import read_branches
+from .safe_write import existing_kind, locked, write_atomically
+from .schema import ROOT_ATTRS, SCALAR, SCHEMA_VERSION, TABLES as _TABLES
+from .validate import CheckedFile
 
-SCHEMA_VERSION = 1
-_TABLES = ("folds", "bifurcations", "jumps", "cusps")
 _STR = h5py.string_dtype()
 
 
@@ -30,13 +34,19 @@ def _as_dict(branches) -> dict:
     if isinstance(branches, Branch):
         return {branches.name: branches}
     if isinstance(branches, dict):
-        return dict(branches)
-    out = {}
-    for b in branches:
+        items = dict(branches)
+    elif isinstance(branches, (list, tuple)):
+        items = {}
+        for b in branches:
+            if not isinstance(b, Branch):
+                raise InputError("branches", type(b).__name__, "pass Branch objects")
+            items[b.name] = b
+    else:
+        raise InputError("branches", type(branches).__name__, "pass a Branch, a list of them or a dict name -> Branch")
+    for b in items.values():
         if not isinstance(b, Branch):
             raise InputError("branches", type(b).__name__, "pass Branch objects")
-        out[b.name] = b
-    return out
+    return items
 
 
 def save(branches, path, *, config_text: str | None = None, append: bool = False) -> Path:
@@ -87,12 +97,14 @@ def save(branches, path, *, config_text: str | None = None, append: bool = False
     items = _as_dict(branches)
     for name in items:
         validate_name(name)
-    path = Path(path)
-    if path.is_dir():
-        raise InputError("path", str(path), "is a directory; give a file name such as out.h5")
-    keep = append and path.exists()
-    if keep:
-        _check_file(path)
+    path = path_like("path", path)
+    kind = existing_kind(path)
+    if kind is not None:
+        raise InputError("path", str(path), f"is {kind}; give a file name such as out.h5")
+    if config_text is not None and not isinstance(config_text, str):
+        raise InputError("config_text", type(config_text).__name__, "pass TOML text (a str) or None")
+    if not isinstance(append, bool):
+        raise InputError("append", append, "use True or False")
 
     def fill(f):
         text = config_text
@@ -105,7 +117,11 @@ def save(branches, path, *, config_text: str | None = None, append: bool = False
                 del group[name]
             write_branch(group.create_group(name), b)
 
-    return _write_atomically(path, fill, copy_from=path if keep else None)
+    with locked(path):        # read-modify-write: a concurrent writer waits, and both keep their branches
+        keep = append and path.exists()
+        if keep:
+            check_file(path)
+        return write_atomically(path, fill, copy_from=path if keep else None)
 
 
 def _root_attrs(f: h5py.File, config_text: str):
@@ -117,29 +133,6 @@ def _root_attrs(f: h5py.File, config_text: str):
     f.attrs["modified"] = now
     if config_text or "config" not in f.attrs:
         f.attrs["config"] = config_text or ""
-
-
-def _write_atomically(path: Path, fill, copy_from: Path | None = None) -> Path:
-    """Build the file in a temporary sibling (a copy of ``copy_from`` if given) with ``fill(h5file)``,
-    flush and fsync it, then rename it over ``path``: the old file stays intact until the new one is whole."""
-    if path.is_dir():
-        raise InputError("path", str(path), "is a directory; give a file name such as out.h5")
-    if path.parent and not path.parent.exists():
-        path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
-    try:
-        if copy_from is not None:
-            shutil.copyfile(copy_from, tmp)
-        with h5py.File(tmp, "r+" if copy_from is not None else "w", track_order=True) as f:
-            fill(f)
-            f.flush()
-        with open(tmp, "rb+") as fh:
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
-    return path
 
 
 def _attr_value(v):
@@ -205,101 +198,26 @@ def _json_default(o):
     return str(o)
 
 
-def _check_file(path: Path) -> h5py.File:
-    path = Path(path)
-    if not path.is_file():
-        raise FileFormatError("file", str(path), "no such file; give the path of an hbcont HDF5 file")
-    try:
-        f = h5py.File(path, "r")
-    except OSError:
-        raise FileFormatError("file", str(path), "not an HDF5 file (or it is damaged)") from None
-    with f:
-        version = f.attrs.get("schema_version")
-        if version is None or "branches" not in f:
-            raise FileFormatError("file", str(path), "not an hbcont file (no schema_version attribute or /branches group)")
-        if not isinstance(f["branches"], h5py.Group):
-            raise FileFormatError("/branches", "a dataset", "must be a group holding one group per branch")
-        if np.ndim(version) != 0 or not np.issubdtype(np.asarray(version).dtype, np.integer):
-            raise FileFormatError("schema_version", version, f"must be an integer from 1 to {SCHEMA_VERSION}")
-        if not 1 <= int(version) <= SCHEMA_VERSION:
-            raise FileFormatError("schema_version", int(version),
-                                  f"this hbcont ({__version__}) reads schema versions 1..{SCHEMA_VERSION}; "
-                                  f"upgrade hbcont for newer files")
-    return path
-
-
-def read_branch(g: h5py.Group, where: str = "") -> Branch:
-    """Read one branch group, checking the datasets it must have.
+def check_file(path) -> Path:
+    """Check that ``path`` is an hbcont file results can be added to (root, ``/branches`` and its groups).
 
     Parameters
     ----------
-    g : h5py.Group
-        A group written by :func:`write_branch`.
-    where : str
-        Its path in the file, for messages.
+    path : str or Path
 
     Returns
     -------
-    Branch
+    Path
 
     Raises
     ------
     FileFormatError
-        A missing or non-numeric ``omega``/``coefficients`` dataset, arrays of
-        the wrong shape, an unknown termination, malformed ``json_attrs`` or
-        table columns of different lengths.
+        Not an hbcont file, or one that breaks the schema.
     """
-    for ds in ("omega", "coefficients"):
-        if ds not in g:
-            raise FileFormatError(f"{where}/{ds}", "missing", "every branch needs omega and coefficients datasets")
-    for ds in ("omega", "coefficients"):
-        if not isinstance(g[ds], h5py.Dataset) or not np.issubdtype(g[ds].dtype, np.number):
-            raise FileFormatError(f"{where}/{ds}", "not numeric", "must be a numeric dataset")
-    omega = g["omega"][()]
-    coeffs = g["coefficients"][()]
-    if omega.ndim != 1:
-        raise FileFormatError(f"{where}/omega", f"shape {omega.shape}", "expected a 1-D array (n,)")
-    if coeffs.ndim != 2 or coeffs.shape[0] != omega.shape[0]:
-        raise FileFormatError(f"{where}/coefficients", f"shape {coeffs.shape}",
-                              f"expected (n, m) with n = len(omega) = {omega.shape[0]}")
-    arrays = {}
-    for k in g:
-        if k in ("omega", "coefficients") or k in _TABLES or not isinstance(g[k], h5py.Dataset):
-            continue
-        arr = g[k][()]
-        if arr.shape[:1] != omega.shape:
-            raise FileFormatError(f"{where}/{k}", f"shape {arr.shape}", f"expected first dimension {omega.shape[0]}")
-        arrays[k] = arr
-    attrs = {}
-    for k, v in g.attrs.items():
-        if k in ("name", "kind", "json_attrs"):
-            continue
-        attrs[k] = v.item() if hasattr(v, "item") else v
-    if "json_attrs" in g.attrs:
-        try:
-            extra = json.loads(g.attrs["json_attrs"])
-        except (TypeError, ValueError):
-            raise FileFormatError(f"{where}.json_attrs", "not JSON", "must be a JSON object of attributes") from None
-        if not isinstance(extra, dict):
-            raise FileFormatError(f"{where}.json_attrs", type(extra).__name__, "must be a JSON object of attributes")
-        attrs.update(extra)
-    tables = {}
-    for t in _TABLES:
-        if t in g:
-            cols = {}
-            for col in g[t]:
-                arr = g[t][col][()]
-                if arr.dtype == object:
-                    arr = np.array([s.decode() if isinstance(s, bytes) else s for s in arr], dtype=object)
-                cols[col] = arr
-            if cols:
-                if len({len(np.atleast_1d(v)) for v in cols.values()}) > 1:
-                    raise FileFormatError(f"{where}/{t}", {c: len(v) for c, v in cols.items()},
-                                          "all columns of a table must have the same length")
-                tables[t] = Table(**cols)
-    name = g.attrs.get("name", Path(g.name).name)
-    return Branch(name=str(name), kind=str(g.attrs.get("kind", "")), omega=omega, coefficients=coeffs,
-                  arrays=arrays, attrs=attrs, **tables)
+    with CheckedFile(path) as cf:
+        for name in cf.names(cf.branches, "/branches"):
+            cf.member(cf.branches, name, "group", f"/branches/{name}")
+    return cf.path
 
 
 def load_all(path) -> dict:
@@ -321,15 +239,31 @@ def load_all(path) -> dict:
     FileFormatError
         Not an hbcont file, an unsupported schema version, or a malformed branch.
     """
-    path = _check_file(path)
-    with h5py.File(path, "r") as f:
-        root_config = f.attrs.get("config", "")
-        out = {}
-        for name in f["branches"]:
-            b = read_branch(f["branches"][name], f"/branches/{name}")
-            b.attrs.setdefault("config", root_config)
-            out[name] = b
-    return out
+    return load_branches(path)
+
+
+def load_branches(path, need=None) -> dict:
+    """Every branch in ``path``, reading only the per-point datasets in ``need`` (default: all).
+
+    Parameters
+    ----------
+    path : str or Path
+    need : collection of str, optional
+        See :func:`hbcont.io.reader.read_branch` (``hbcont info`` passes its summary datasets).
+
+    Returns
+    -------
+    dict
+        Branch name -> Branch.
+
+    Raises
+    ------
+    FileFormatError
+        Not an hbcont file, or one that breaks the schema.
+    """
+    with CheckedFile(path) as cf:
+        root_config = cf.attr(cf.root, "config", ROOT_ATTRS["config"], "/", default="")
+        return read_branches(cf, cf.branches, "/branches", root_config, need)
 
 
 def load(path, name: str | None = None) -> Branch:
@@ -353,6 +287,8 @@ def load(path, name: str | None = None) -> Branch:
     InputError
         ``name`` is not a branch of the file.
     """
+    if name is not None and not isinstance(name, str):
+        raise InputError("name", type(name).__name__, "give a branch name (a str) or None")
     branches = load_all(path)
     if not branches:
         raise FileFormatError("file", str(path), "the file holds no branches")
@@ -384,8 +320,7 @@ def file_info(path) -> dict:
     FileFormatError
         Not an hbcont file.
     """
-    path = _check_file(path)
-    with h5py.File(path, "r") as f:
-        return {k: (v.item() if hasattr(v, "item") else v) for k, v in f.attrs.items() if k != "config"}
+    with CheckedFile(path) as cf:
+        return {k: cf.attr(cf.root, k, ROOT_ATTRS.get(k, SCALAR), "/") for k in cf.attr_names(cf.root, "/") if k != "config"}
 
 

@@ -7,12 +7,15 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-import h5py
-
 from ..branch import validate_name
-from ..errors import FileFormatError
+from ..checks import path_like
+from ..errors import FileFormatError, InputError
 from ..parametric.result import CaseResult, StudyResult
-from .hdf5 import _check_file, _json_default, _root_attrs, _write_atomically, read_branch, write_branch
+from .hdf5 import _json_default, _root_attrs, write_branch
+from .reader import read_case
+from .safe_write import locked, write_atomically
+from .schema import ROOT_ATTRS
+from .validate import CheckedFile
 
 
 # ------------------------------------------------------------------ studies
@@ -43,6 +46,14 @@ def save_study(result, path) -> Path:
     InputError
         A case or branch name that is not a valid group name.
     """
+    if not isinstance(result, StudyResult):
+        raise InputError("result", type(result).__name__, "pass a StudyResult (what hbcont.study returns)")
+    path = path_like("path", path)
+    for name, case in result.cases.items():
+        validate_name(name)
+        for b in case.branches:
+            validate_name(b.name)
+
     def fill(f):
         _root_attrs(f, result.text or "")
         f.attrs["kind"] = "study"
@@ -61,7 +72,8 @@ def save_study(result, path) -> Path:
                 validate_name(b.name)
                 write_branch(bg.create_group(b.name), b)
 
-    return _write_atomically(Path(path), fill)
+    with locked(path):
+        return write_atomically(path, fill)
 
 
 def is_study_file(path) -> bool:
@@ -80,9 +92,8 @@ def is_study_file(path) -> bool:
     FileFormatError
         Not an hbcont file.
     """
-    path = _check_file(path)
-    with h5py.File(path, "r") as f:
-        return "cases" in f
+    with CheckedFile(path) as cf:
+        return cf.link_type(cf.root, "cases") is not None
 
 
 def load_study(path):
@@ -103,29 +114,35 @@ def load_study(path):
         Not an hbcont file, not a study file, or a case with a bad status or
         malformed attributes.
     """
-    path = _check_file(path)
-    with h5py.File(path, "r") as f:
-        if "cases" not in f or not isinstance(f["cases"], h5py.Group):
+    return read_study(path)
+
+
+def read_study(path, need=None):
+    """:func:`load_study`, reading only the per-point datasets in ``need`` (default: all).
+
+    Parameters
+    ----------
+    path : str or Path
+    need : collection of str, optional
+        See :func:`hbcont.io.reader.read_branch`.
+
+    Returns
+    -------
+    StudyResult
+
+    Raises
+    ------
+    FileFormatError
+        Not an hbcont file, not a study file, or a file that breaks the schema.
+    """
+    with CheckedFile(path) as cf:
+        if cf.link_type(cf.root, "cases") is None:
             raise FileFormatError("/cases", "missing", "not a study file (written by `hbcont study`)")
+        group = cf.member(cf.root, "cases", "group", "/cases")
         cases = {}
-        for name, g in f["cases"].items():
+        for name in cf.names(group, "/cases"):
             where = f"/cases/{name}"
-            if not isinstance(g, h5py.Group):
-                raise FileFormatError(where, "a dataset", "must be a group holding one case")
-            status = g.attrs.get("status")
-            if status not in STUDY_STATUSES:
-                raise FileFormatError(f"{where}.status", status, f"must be one of {list(STUDY_STATUSES)}")
-            try:
-                overrides = json.loads(g.attrs.get("overrides", "{}"))
-            except (TypeError, ValueError):
-                raise FileFormatError(f"{where}.overrides", "not JSON", "must be a JSON object") from None
-            branches = []
-            if "branches" in g:
-                for bname, bg in g["branches"].items():
-                    b = read_branch(bg, f"{where}/branches/{bname}")
-                    b.attrs.setdefault("config", str(g.attrs.get("config", "")))
-                    branches.append(b)
-            cases[name] = CaseResult(name, str(g.attrs.get("config", "")), str(status), str(g.attrs.get("error", "")),
-                                     branches, overrides if isinstance(overrides, dict) else {},
-                                     float(g.attrs.get("seconds", 0.0)))
-        return StudyResult(cases, str(f.attrs.get("config", "")))
+            c = read_case(cf, cf.member(group, name, "group", where), where, need)
+            cases[name] = CaseResult(name, c["config"], c["status"], c["error"], c["branches"], c["overrides"],
+                                     c["seconds"])
+        return StudyResult(cases, cf.attr(cf.root, "config", ROOT_ATTRS["config"], "/", default=""))

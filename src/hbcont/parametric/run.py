@@ -201,20 +201,64 @@ def _result_of(fut, name, spec) -> CaseResult:
                           overrides=dict(spec.overrides[name]))
 
 
+#: seconds a terminated worker gets to exit before it is killed
+WORKER_GRACE = 2.0
+#: seconds between a worker's checks that its parent is still alive
+PARENT_POLL = 0.5
+_PR_SET_PDEATHSIG = 1
+
+
 def _worker_init():
-    """Worker processes leave SIGINT to the parent (a Ctrl-C reaches the whole process group), which
-    stops the study and terminates them; a case is never recorded as failed because of it."""
+    """Set up a worker process of our pool: default signal handling, and death with the parent.
+
+    A forked worker inherits the CLI's handlers, which turn SIGTERM into a stop flag nobody
+    polls in the worker: ``terminate()`` would be swallowed.  So SIGTERM gets its default
+    action back (the worker dies); SIGINT is ignored (a Ctrl-C reaches the whole process
+    group, and the parent stops the study and terminates the workers; a case is never
+    recorded as failed because of it).  The worker dies with its parent: on Linux the
+    kernel sends it SIGKILL when the parent dies (``PR_SET_PDEATHSIG``), and a thread
+    checks every :data:`PARENT_POLL` seconds that the parent is alive (other systems, and a
+    parent that died before the ``prctl``).
+    """
     import signal
+    import threading
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    parent = os.getppid()
+    try:
+        import ctypes
+        ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, int(signal.SIGKILL))
+    except (OSError, AttributeError):
+        pass
+
+    def watch():
+        while True:
+            time.sleep(PARENT_POLL)
+            if os.getppid() != parent:
+                os._exit(1)
+
+    threading.Thread(target=watch, name="hbcont-parent-watch", daemon=True).start()
+    if os.getppid() != parent:
+        os._exit(1)
 
 
 def _terminate(pool):
-    """Stop the worker processes of our own process pool (an interrupted study does not wait for them)."""
-    for p in list(getattr(pool, "_processes", {}).values()):
+    """Stop the worker processes of our own pool: SIGTERM, then SIGKILL for those alive after :data:`WORKER_GRACE`."""
+    procs = list((getattr(pool, "_processes", None) or {}).values())
+    for p in procs:
         try:
             p.terminate()
-        except (OSError, AttributeError):
+        except (OSError, AttributeError, ValueError):
+            pass
+    deadline = time.monotonic() + WORKER_GRACE
+    for p in procs:
+        try:
+            p.join(max(deadline - time.monotonic(), 0.0))
+            if p.is_alive():
+                p.kill()
+                p.join(WORKER_GRACE)
+        except (OSError, AttributeError, ValueError, AssertionError):
             pass
 
 

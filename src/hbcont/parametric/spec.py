@@ -2,12 +2,15 @@
 from __future__ import annotations
 
 import itertools
-import tomllib
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..checks import nesting
 from ..config import Config, load_config, parse_config
 from ..errors import InputError
+from ..limits import MAX_NESTING
+from ..textinput import read_text_file, read_toml
 
 TASKS = ("trace", "sweep-up", "sweep-down")
 _STUDY_KEYS = ("base", "task", "stability", "grid", "cases")
@@ -41,15 +44,63 @@ class StudySpec:
     source: str = "<dict>"
 
 
+#: a study above this many cases gets a warning (not a refusal): it takes long and makes a big file
+WARN_CASES = 1000
+#: ... or above this estimated file size [bytes]
+WARN_BYTES = 2 ** 30
+_MIB = 2 ** 20
+#: the estimate: points per branch (a typical trace), values per point besides the 2H+1 coefficients
+#: (observables, a small ship's multipliers), 8 bytes each
+TYPICAL_POINTS = 1000
+EXTRA_VALUES = 40
+BYTES_PER_VALUE = 8
+#: the most cases a study may have (a grid is counted before it is built)
+MAX_CASES = 10 ** 5
+
+
+class StudyWarning(UserWarning):
+    """A study that will take long or write a big file (more than :data:`WARN_CASES` cases or
+    an estimated :data:`WARN_BYTES`); the CLI prints it as one ``hbcont: warning:`` line."""
+
+
 def _value_text(v) -> str:
-    return f"{v:g}" if isinstance(v, float) else str(v)
+    """The value as written in a case name: ``0.5``, ``2``, ``1e-06``; exact (``repr``) where ``:g`` rounds."""
+    if isinstance(v, float):
+        short = f"{v:g}"
+        return short if float(short) == v else repr(v)
+    return str(v)
 
 
 def _case_names(keys, combos) -> list:
-    """Readable names: ``p=0.5,q=2`` (the key's last part, or the whole key where two would clash)."""
+    """Readable names: ``p=0.5,q=2`` (the key's last part, or the whole key where two would clash).
+
+    Each value is written exactly (:func:`_value_text`), so two cases share a name only when their
+    values print alike (``1`` and ``1.0``): that is refused, naming both.
+    """
     short = [k.rpartition(".")[2] for k in keys]
     labels = [k if short.count(s) > 1 else s for k, s in zip(keys, short)]
-    return [",".join(f"{lab}={_value_text(v)}" for lab, v in zip(labels, combo)) for combo in combos]
+    names, seen = [], {}
+    for combo in combos:
+        name = ",".join(f"{lab}={_value_text(v)}" for lab, v in zip(labels, combo))
+        if name in seen:
+            first = dict(zip(keys, seen[name]))
+            raise InputError(f"study.grid: case {name!r}", dict(zip(keys, combo)),
+                             f"two grid cases get the same name (the other has {first}); make the grid values "
+                             "distinct as written (e.g. not both 1 and 1.0)")
+        seen[name] = combo
+        names.append(name)
+    return names
+
+
+def _warn_if_large(cases: dict) -> None:
+    """A :class:`StudyWarning` above :data:`WARN_CASES` cases or an estimated :data:`WARN_BYTES`."""
+    per_case = [TYPICAL_POINTS * BYTES_PER_VALUE * (2 * c.analysis["harmonics"] + 1 + EXTRA_VALUES)
+                for c in cases.values()]
+    size = sum(per_case)
+    if len(cases) > WARN_CASES or size > WARN_BYTES:
+        warnings.warn(f"the study has {len(cases)} cases (a file of about {size / _MIB:.0f} MiB at "
+                      f"{TYPICAL_POINTS} points per branch); this takes long: check the grid, or run it in parts",
+                      StudyWarning, stacklevel=3)
 
 
 def parse_study(source) -> StudySpec:
@@ -95,23 +146,21 @@ def parse_study(source) -> StudySpec:
             except InputError as exc:
                 raise InputError(f"study case {name!r}: {exc.field}", exc.value, exc.allowed) from None
         cases[name] = cfg
+    _warn_if_large(cases)
     return StudySpec(cases, overrides, task, stability, text, where)
 
 
 def _read(source):
     """(data, text, where, path) of a study given as a dict or a TOML file."""
     if isinstance(source, dict):
+        nesting("study", source, MAX_NESTING)
         return dict(source), "", "<dict>", None
     if not isinstance(source, (str, Path)):
         raise InputError("study", type(source).__name__, "give a path to a study TOML file or a dict")
     path = Path(source)
-    if not path.is_file():
-        raise InputError("study", str(source), "no such file; give the path of a study TOML file")
-    text = path.read_text(encoding="utf-8")
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError("study", str(path), f"TOML syntax error: {exc}") from None
+    text = read_text_file(path, "study", "study TOML file")
+    data = read_toml(text, "study", str(path))
+    nesting("study", data, MAX_NESTING)
     return data, text, str(path), path
 
 
@@ -125,6 +174,11 @@ def _case_overrides(grid, named) -> dict:
         if not isinstance(values, list) or not values:
             raise InputError(f"study.grid.{k}", values, "use a non-empty list of values")
     overrides = {}
+    total = 1
+    for values in grid.values():
+        total *= len(values)
+    if total + len(named) > MAX_CASES:
+        raise InputError("study.grid", f"{total} cases", f"a study may have at most {MAX_CASES} cases; run it in parts")
     if grid:
         keys = list(grid)
         combos = list(itertools.product(*(grid[k] for k in keys)))
@@ -154,4 +208,4 @@ def _base_config(base, inline: dict, path) -> Config:
     return cfg
 
 
-__all__ = ["StudySpec", "parse_study", "TASKS"]
+__all__ = ["StudySpec", "StudyWarning", "parse_study", "TASKS", "WARN_CASES", "WARN_BYTES"]

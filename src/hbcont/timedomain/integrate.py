@@ -80,6 +80,37 @@ def frequency_field(ode, Omega: float):
     return fun
 
 
+class _Stop:
+    """Terminal solve_ivp event that fires at the first step after ``should_stop()`` turned true.
+
+    The event is a step function of time: positive before the time ``t_fire`` at which the
+    flag was first seen (the end of an integrator step), negative from there on, so that
+    solve_ivp's root finding on the step brackets it.  Its first evaluation (at the start of
+    the span) is positive whatever the flag, so the change of sign is always seen.
+    """
+
+    terminal = True
+    direction = 0.0
+
+    def __init__(self, should_stop, t0: float, forward: bool):
+        self.should_stop = should_stop
+        self.t_fire = None
+        self.t0 = t0
+        self.sign = 1.0 if forward else -1.0
+
+    @property
+    def fired(self) -> bool:
+        """True once ``should_stop()`` was seen true."""
+        return self.t_fire is not None
+
+    def __call__(self, t, y):
+        if self.t_fire is None and t != self.t0 and self.should_stop():
+            self.t_fire = t
+        if self.t_fire is None:
+            return 1.0
+        return 1.0 if self.sign * (t - self.t_fire) < 0 else -1.0
+
+
 class _Crossing:
     """Terminal solve_ivp event ``g @ y = 0`` in one direction."""
 
@@ -129,6 +160,7 @@ class Integration:
     segments: int
     last_step: float | None
     pieces: list = field(default_factory=list, repr=False)
+    stopped: bool = False
 
     def at(self, times, rows) -> np.ndarray:
         """Components ``rows`` of the state at sorted times inside the span (needs ``dense=True``).
@@ -173,7 +205,8 @@ def _kink_events(G, fun, t, s, fired, skip):
 
 
 def integrate(fun, t_span, s0, settings: dict, *, kinks=None, t_eval=None, first_step=None,
-              max_segments: int = MAX_SEGMENTS, dense: bool = False, carry_step: bool = True) -> Integration:
+              max_segments: int = MAX_SEGMENTS, dense: bool = False, carry_step: bool = True,
+              should_stop=None) -> Integration:
     """solve_ivp over ``t_span``, restarted at every zero crossing of ``kinks @ s``.
 
     Parameters
@@ -195,6 +228,10 @@ def integrate(fun, t_span, s0, settings: dict, *, kinks=None, t_eval=None, first
     carry_step : bool
         Start each restarted piece with the last step of the previous one (default True;
         False leaves the first step to solve_ivp, as shooting's period maps do).
+    should_stop : callable, optional
+        Polled at every integrator step (a terminal event that does not change the steps);
+        when it returns True the integration ends there: ``success`` False, ``stopped`` True,
+        the samples reached so far kept.
 
     Returns
     -------
@@ -206,8 +243,14 @@ def integrate(fun, t_span, s0, settings: dict, *, kinks=None, t_eval=None, first
     te = None if t_eval is None else np.asarray(t_eval, dtype=float)
     tiny = EVENT_EPS * np.finfo(float).eps * max(1.0, abs(t_end))
     amp, pieces, dense_pieces, nfev, fired, skip, last = np.abs(s), [], [], 0, None, set(), first_step
+    stop = None
     for seg in range(1, max_segments + 1):
         events, index = _kink_events(G, fun, t, s, fired, skip)
+        if should_stop is not None:
+            if should_stop():
+                return _stopped(t, s, pieces, te, amp, nfev, seg, last, dense_pieces)
+            stop = _Stop(should_stop, t, t_end >= t)
+            events = events + [stop]
         nfev += 1 if len(G) else 0
         opts = dict(settings)
         if last is not None:
@@ -228,8 +271,11 @@ def integrate(fun, t_span, s0, settings: dict, *, kinks=None, t_eval=None, first
             partial = np.hstack(pieces) if te is not None else None
             return Integration(False, sol.message, float(sol.t[-1]) if sol.t.size else t, s, partial, amp, nfev, seg,
                                last, dense_pieces)
+        if stop is not None and stop.fired and sol.status == 1 and sol.t_events[-1].size:
+            return _stopped(float(sol.t_events[-1][0]), np.array(sol.y_events[-1][0], dtype=float), pieces, te, amp,
+                            nfev, seg, last, dense_pieces)
         if sol.status == 1:
-            hit = [(ev[0], j) for j, ev in enumerate(sol.t_events) if ev.size]
+            hit = [(ev[0], j) for j, ev in enumerate(sol.t_events[:len(index)]) if ev.size]
             t_new, i = min(hit)
             skip = {index[i]} if t_new - t <= tiny else set()
             s = np.array(sol.y_events[i][0], dtype=float)
@@ -247,6 +293,12 @@ def integrate(fun, t_span, s0, settings: dict, *, kinks=None, t_eval=None, first
     return Integration(False, f"more than {max_segments} zero crossings of a non-smooth argument in one span "
                        "(chattering near zero); set split_at_kinks=False", t, s, None, amp, nfev, max_segments, last,
                        dense_pieces)
+
+
+def _stopped(t, s, pieces, te, amp, nfev, seg, last, dense_pieces) -> Integration:
+    """The Integration of a run stopped by ``should_stop``: what was reached, the samples so far."""
+    samples = np.hstack(pieces) if te is not None and pieces else (np.zeros((s.size, 0)) if te is not None else None)
+    return Integration(False, "interrupted", t, s, samples, amp, nfev, seg, last, dense_pieces, stopped=True)
 
 
 __all__ = ["METHODS", "IMPLICIT", "Integration", "integrate", "ivp_settings", "frequency_field", "check_integrator"]

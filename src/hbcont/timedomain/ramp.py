@@ -51,7 +51,8 @@ import numpy as np
 
 from ..branch import Branch, Table
 from ..checks import check
-from ..errors import InputError, RampStatus
+from ..errors import InputError, RampStatus, SteadyStateStatus
+from ..limits import MAX_RAMP_WINDOWS
 from ..options import RampOptions
 from .equations import as_ode, fourier_coefficients
 from .integrate import integrate, ivp_settings
@@ -257,7 +258,7 @@ _MIN_SEGMENTS = 1000
 
 
 def ramp(system, omega_start: float, omega_end: float, *, initial_state=None,
-         options: RampOptions = RampOptions()) -> RampResult:
+         options: RampOptions = RampOptions(), should_stop=None) -> RampResult:
     """Integrate through a slow linear frequency ramp and record the envelope.
 
     Parameters
@@ -269,6 +270,9 @@ def ramp(system, omega_start: float, omega_end: float, *, initial_state=None,
         State at T = 0 (phase 0).  Default: the steady state at Omega_a
         from rest (``options.settle_*``).
     options : RampOptions
+    should_stop : callable, optional
+        Polled at every integrator step; True ends the ramp with status ``interrupted``,
+        keeping the windows recorded so far.
 
     Returns
     -------
@@ -281,7 +285,11 @@ def ramp(system, omega_start: float, omega_end: float, *, initial_state=None,
     direction = "up" if omega_end > omega_start else "down"
     start, s0 = None, None
     if initial_state is None:
-        start = steady_state(ode, schedule.omega_start, harmonics=1, options=options.settle_options())
+        start = steady_state(ode, schedule.omega_start, harmonics=1, options=options.settle_options(),
+                             should_stop=should_stop)
+        if start.status is SteadyStateStatus.INTERRUPTED:
+            return _empty(ode, RampStatus.INTERRUPTED, f"interrupted while settling at Omega = {schedule.omega_start:g}",
+                          direction, schedule, start, options)
         if not start.success:
             return _empty(ode, RampStatus.SETTLE_FAILED, f"{start.message}; {RampStatus.SETTLE_FAILED.advice}",
                           direction, schedule, start, options)
@@ -297,17 +305,20 @@ def ramp(system, omega_start: float, omega_end: float, *, initial_state=None,
     kw = ivp_settings(ode, options.method, options.rtol, options.atol, options.max_step)
     run = integrate(ramp_field(ode, schedule), (0.0, schedule.duration), s0, kw,
                     kinks=ode.kinks if options.split_at_kinks else None, t_eval=grid,
-                    max_segments=max(_MIN_SEGMENTS, _CROSSINGS_PER_CYCLE * (W + 1)))
+                    max_segments=max(_MIN_SEGMENTS, _CROSSINGS_PER_CYCLE * (W + 1)), should_stop=should_stop)
     if run.success:
         status = RampStatus.COMPLETED
         done = W
     else:
-        status = RampStatus.INTEGRATION_FAILED
+        status = RampStatus.INTERRUPTED if run.stopped else RampStatus.INTEGRATION_FAILED
         done = 0 if run.samples is None else run.samples.shape[1] // Nw
     env = _envelope(ode, run.samples, done, schedule, options)
     if run.success:
         msg = (f"ramp {direction} from Omega = {schedule.omega_start:g} to {schedule.omega_end:g} at rate "
                f"{options.rate:g}: {W} windows, {len(env['jumps'])} jump(s)")
+    elif run.stopped:
+        msg = (f"ramp {direction} interrupted at T = {run.t:.6g} (Omega = {schedule.omega(run.t):.6g}) after {done} "
+               f"of {W} windows")
     else:
         msg = (f"the ramp integration failed at T = {run.t:.6g} (Omega = {schedule.omega(run.t):.6g}) after "
                f"{done} of {W} windows: {run.message}; {status.advice}")
@@ -344,6 +355,10 @@ def _validate(omega_start, omega_end, options) -> RampSchedule:
     if omega_start == omega_end:
         raise InputError("omega_end", omega_end, f"use a frequency different from omega_start = {omega_start}")
     schedule = RampSchedule(float(omega_start), float(omega_end), float(options.rate))
+    cycles = schedule.phase(schedule.duration) / (2.0 * np.pi)
+    check("rate", options.rate, cycles <= MAX_RAMP_WINDOWS,
+          f"the ramp from {omega_start} to {omega_end} at this rate spans {cycles:.3g} forcing cycles; at most "
+          f"{MAX_RAMP_WINDOWS} (raise the rate or narrow the range)")
     check("omega_end", omega_end, schedule.windows >= 3,
            f"the ramp from {omega_start} at rate {options.rate} spans fewer than 3 forcing cycles; "
            "lower the rate or widen the range")

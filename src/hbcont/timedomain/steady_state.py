@@ -185,7 +185,7 @@ def _validate(ode, Omega, harmonics, initial_state, options):
 # ---------------------------------------------------------------- driver
 
 def steady_state(system, Omega: float, *, harmonics: int = 7, initial_state=None,
-                 options: SteadyStateOptions = SteadyStateOptions()) -> SteadyStateResult:
+                 options: SteadyStateOptions = SteadyStateOptions(), should_stop=None) -> SteadyStateResult:
     """Integrate to the steady periodic response at frequency Omega and analyse it.
 
     Parameters
@@ -200,6 +200,9 @@ def steady_state(system, Omega: float, *, harmonics: int = 7, initial_state=None
         State at T = 0 (default: rest).  :func:`state_from_hb` builds one
         from a harmonic-balance solution.
     options : SteadyStateOptions
+    should_stop : callable, optional
+        Polled at every integrator step; True ends the run with status ``interrupted``
+        (the periods integrated so far are counted, nothing is analysed).
 
     Returns
     -------
@@ -228,7 +231,7 @@ def steady_state(system, Omega: float, *, harmonics: int = 7, initial_state=None
     streak = np.zeros(M + 1, dtype=int)  # consecutive periods with |s_k - s_(k-m)| <= tol, m = 1..M
     status, order = SteadyStateStatus.MAX_PERIODS, 1
     while k < options.max_periods:
-        run = integrate(fun, (k * P, (k + 1) * P), s, kw, kinks=kinks, first_step=first)
+        run = integrate(fun, (k * P, (k + 1) * P), s, kw, kinks=kinks, first_step=first, should_stop=should_stop)
         nfev += run.nfev
         if not run.success:
             return _failed(run, k, P, s, changes, nfev, Omega, harmonics, options)
@@ -249,7 +252,7 @@ def steady_state(system, Omega: float, *, harmonics: int = 7, initial_state=None
             status, order = SteadyStateStatus.SUBHARMONIC, 2 + int(np.argmax(streak[2:] >= options.consecutive))
             break
     return _sampled(ode, fun, kw, kinks, s, k, P, Omega, harmonics, np.array(changes), nfev, status, order,
-                    options)
+                    options, should_stop)
 
 
 def _contraction(changes) -> float:
@@ -271,11 +274,12 @@ def _message(status, k, changes, order, options) -> str:
             f"(contraction {rho:.4f} per period); {status.advice}")
 
 
-def _sampled(ode, fun, kw, kinks, s, k, P, Omega, H, changes, nfev, status, order, options) -> SteadyStateResult:
+def _sampled(ode, fun, kw, kinks, s, k, P, Omega, H, changes, nfev, status, order, options,
+             should_stop=None) -> SteadyStateResult:
     """Sample period k+1 at N equidistant times and analyse it."""
     N = options.samples
     grid = (k + np.arange(N + 1) / N) * P          # N samples plus the period end
-    run = integrate(fun, (grid[0], grid[-1]), s, kw, kinks=kinks, t_eval=grid)
+    run = integrate(fun, (grid[0], grid[-1]), s, kw, kinks=kinks, t_eval=grid, should_stop=should_stop)
     nfev += run.nfev
     if not run.success:
         return _failed(run, k, P, s, changes, nfev, Omega, H, options)
@@ -290,9 +294,10 @@ def _sampled(ode, fun, kw, kinks, s, k, P, Omega, H, changes, nfev, status, orde
 
 
 def _failed(run, k, P, s, changes, nfev, Omega, H, options) -> SteadyStateResult:
-    status = SteadyStateStatus.INTEGRATION_FAILED
+    status = SteadyStateStatus.INTERRUPTED if run.stopped else SteadyStateStatus.INTEGRATION_FAILED
     changes = np.asarray(changes, dtype=float)
-    msg = f"the integration failed in period {k + 1} (T = {run.t:.6g}): {run.message}; {status.advice}"
+    msg = (f"interrupted in period {k + 1} (T = {run.t:.6g}) after {k} periods" if run.stopped else
+           f"the integration failed in period {k + 1} (T = {run.t:.6g}): {run.message}; {status.advice}")
     empty = np.zeros((0,))
     return SteadyStateResult(
         status=status, message=msg, omega=Omega, period=P, periods=k, changes=changes,
