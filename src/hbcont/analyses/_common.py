@@ -84,7 +84,9 @@ def check_result(branch, raise_on_failure: bool):
     """Raise :class:`ConvergenceError` (carrying the branch) when it failed and the caller asked for that.
 
     A branch fails when its termination is neither a success nor a user stop
-    (:attr:`hbcont.errors.Termination.failed`).
+    (:attr:`hbcont.errors.Termination.failed`), or when something failed after the
+    points were computed (``attrs["failure"]``: stability, a bifurcation location, the
+    observables); the branch is complete as far as it goes and carried by the error.
 
     Parameters
     ----------
@@ -103,4 +105,6 @@ def check_result(branch, raise_on_failure: bool):
     """
     if raise_on_failure and branch.termination is not None and branch.termination.failed:
         raise ConvergenceError(branch.message, partial=branch)
+    if raise_on_failure and branch.attrs.get("failure"):
+        raise ConvergenceError(str(branch.attrs["failure"]), partial=branch)
     return branch

@@ -6,7 +6,7 @@ import numpy as np
 from ..branch import Branch, Table, validate_name
 from ..config import load_config
 from ..continuation.pieces import trace_window
-from ..errors import Termination
+from ..errors import InputError, Termination, one_line
 from ..options import ContinuationOptions, PieceOptions, StabilityOptions
 from ..problem import build_system
 from ..stability.branch import attach_stability, stability_of_points
@@ -126,12 +126,13 @@ def continuation_branch(system, cfg, result, *, name, direction, opts, stability
     fold_idx = [i for i, _ in result.folds]
     stab, bif_rows = None, []
     if stability and len(lam):
-        got = stability_of_points(system, lam, xs, fold_idx, stability_options, opts, should_stop,
-                                  counters.get("piece_starts", [0])[1:])
+        got = _stability(system, lam, xs, fold_idx, stability_options, opts, should_stop,
+                         counters.get("piece_starts", [0])[1:], attrs)
         if got is None:
-            attrs["message"] += "; stability not computed (interrupted)"
-            if termination is Termination.REACHED_END:
-                termination = Termination.USER_STOP
+            if "failure" not in attrs:
+                attrs["message"] += "; stability not computed (interrupted)"
+                if termination is Termination.REACHED_END:
+                    termination = Termination.USER_STOP
         else:
             n_before = len(lam)
             lam, xs, stab, fold_idx, bif_rows = got
@@ -140,14 +141,57 @@ def continuation_branch(system, cfg, result, *, name, direction, opts, stability
                 inserted = sorted(r["index"] for r in bif_rows if r["kind"] != "fold")
                 counters["piece_starts"] = [int(s + sum(1 for k, j in enumerate(inserted) if j - k <= s))
                                             for s in counters["piece_starts"]]
-    branch = Branch.from_solutions(system, lam, xs, name=name, kind="continuation", attrs=attrs,
-                                   termination=termination)
+    branch = branch_of(system, lam, xs, name=name, kind="continuation", attrs=attrs, termination=termination)
     if result.folds:
         pts = [f for _, f in result.folds]
         idx = np.array(fold_idx, dtype=int)
-        branch.folds = Table(omega=np.array([f.lam for f in pts]), amplitude=branch.amplitude[idx], index=idx,
+        amplitude = branch.amplitude[idx] if branch.amplitude is not None else np.full(idx.size, np.nan)
+        branch.folds = Table(omega=np.array([f.lam for f in pts]), amplitude=amplitude, index=idx,
                              precision=np.array([f.precision for f in pts]),
                              status=np.array([f.status for f in pts], dtype=object))
     if stab is not None:
         attach_stability(branch, stab, bif_rows)
     return branch
+
+
+def _stability(system, lam, xs, fold_idx, stability_options, opts, should_stop, breaks, attrs):
+    """:func:`stability_of_points`; a failure it raises is recorded in ``attrs["failure"]`` (the points are kept)."""
+    try:
+        return stability_of_points(system, lam, xs, fold_idx, stability_options, opts, should_stop, breaks)
+    except InputError:
+        raise
+    except Exception as exc:  # noqa: BLE001  (whatever fails, the branch computed so far is kept)
+        attrs["failure"] = f"stability failed ({type(exc).__name__}: {one_line(str(exc))}); the branch is kept " \
+                           "without stability"
+        attrs["message"] += f"; {attrs['failure']}"
+        return None
+
+
+def branch_of(system, lam, xs, *, name, kind, attrs, termination) -> Branch:
+    """:meth:`Branch.from_solutions`; when the observables fail, the points are kept without them.
+
+    Parameters
+    ----------
+    system : System
+    lam : sequence of float
+    xs : sequence of arrays
+    name, kind : str
+    attrs : dict
+        Updated with ``failure`` when the observables could not be computed.
+    termination : Termination
+
+    Returns
+    -------
+    Branch
+    """
+    try:
+        return Branch.from_solutions(system, lam, xs, name=name, kind=kind, attrs=attrs, termination=termination)
+    except InputError:
+        raise
+    except Exception as exc:  # noqa: BLE001  (the solutions are the result; observables are derived)
+        note = f"observables failed ({type(exc).__name__}: {one_line(str(exc))}); the points are kept without them"
+        attrs = dict(attrs, failure="; ".join(filter(None, [attrs.get("failure"), note])))
+        attrs["message"] = f"{attrs.get('message', '')}; {note}"
+        coeffs = np.array([system.coefficients(x) for x in xs]).reshape(len(lam), -1)
+        return Branch(name=name, kind=kind, omega=np.asarray(lam, dtype=float), coefficients=coeffs,
+                      attrs=dict(system.attrs(), **attrs), termination=termination)

@@ -55,8 +55,9 @@ def run_case(name: str, config_text: str, task: str = "trace", stability: bool =
         else:
             b = sweep(cfg, task.split("-")[1], stability=stability, raise_on_failure=False,
                           should_stop=should_stop)
-        status = "done" if b.success else "failed"
-        error = "" if b.success else str(b.attrs.get("message", b.termination.value))
+        ok = b.success and not b.attrs.get("failure")
+        status = "done" if ok else "failed"
+        error = "" if ok else str(b.attrs.get("failure") or b.attrs.get("message", b.termination.value))
         branches = [b]
     except (ConvergenceError, InputError, ValueError, ArithmeticError, MemoryError) as exc:
         status, error, branches = "failed", f"{type(exc).__name__}: {exc}", []

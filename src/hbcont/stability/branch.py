@@ -26,16 +26,23 @@ from ..errors import Termination
 from ..options import ContinuationOptions, StabilityOptions
 from .classify import change_kind, n_unstable
 from .locate import locate_on_chord
-from .multipliers import point_multipliers, points_multipliers
+from .multipliers import NUMERICAL_ERRORS, point_multipliers, points_multipliers, unknown_points
 
 
 @dataclass
 class StabilityResult:
-    """Labels, multipliers (n, k) and the located bifurcations (dicts: index, lam, x, kind, status, precision)."""
+    """Labels, multipliers (n, k) and the located bifurcations (dicts: index, lam, x, kind, status, precision).
+
+    ``unknown`` marks the points whose multipliers could not be computed (labelled unstable,
+    multipliers NaN); ``failures`` lists what failed, one line each (a location that raised is
+    kept as ``"bracketed"``).
+    """
 
     stable: np.ndarray
     multipliers: np.ndarray
     bifurcations: list = field(default_factory=list)
+    unknown: np.ndarray | None = None
+    failures: list = field(default_factory=list)
 
 
 def branch_stability(system, lam, xs, fold_indices=(), options: StabilityOptions = StabilityOptions(),
@@ -85,18 +92,21 @@ def branch_stability(system, lam, xs, fold_indices=(), options: StabilityOptions
     for i, m in enumerate(mus):
         M[i, :m.size] = m
     nun = np.array([n_unstable(m, options.tol) for m in mus], dtype=int)
+    unknown = unknown_points(mus)
+    failures = [f"stability could not be computed at {int(unknown.sum())} of {len(mus)} points (non-finite "
+                "variational system; marked in stability_unknown)"] if unknown.any() else []
     folds = set(int(i) for i in fold_indices)
     for i in folds:  # a fold point is marginal: label it with the unstable side
         if 0 < i < len(nun) - 1:
             nun[i] = max(nun[i - 1], nun[i + 1])
-    stable = nun == 0
+    stable = (nun == 0) & ~unknown
     bifs = [{"index": j, "lam": float(lam[j]), "x": np.asarray(xs[j]), "kind": "fold", "status": "located",
              "precision": 0.0} for j in sorted(folds)]
     breaks = set(int(b) for b in breaks)
     for i in np.nonzero(nun[1:] != nun[:-1])[0]:
         i = int(i)
-        if i + 1 in breaks:
-            continue  # points i and i+1 lie on different pieces of the curve
+        if i + 1 in breaks or unknown[i] or unknown[i + 1]:
+            continue  # points i and i+1 lie on different pieces of the curve, or one is not known
         if any(min(abs(j - i), abs(j - i - 1)) <= options.fold_reach for j in folds):
             continue  # the located fold (its record is already in the list)
         kind = change_kind(mus[i], mus[i + 1], options)
@@ -104,7 +114,12 @@ def branch_stability(system, lam, xs, fold_indices=(), options: StabilityOptions
             kind = "branch-point"
         ya = np.append(xs[i], lam[i])
         yb = np.append(xs[i + 1], lam[i + 1])
-        y, status, prec = locate_on_chord(system, ya, yb, kind, options, continuation_options, mus[i], mus[i + 1])
+        try:
+            y, status, prec = locate_on_chord(system, ya, yb, kind, options, continuation_options, mus[i], mus[i + 1])
+        except NUMERICAL_ERRORS as exc:   # keep the change, bracketed by the two points
+            y, status, prec = yb, "bracketed", 1.0
+            failures.append(f"locating the {kind} change between Omega = {lam[i]:.8g} and {lam[i + 1]:.8g} failed "
+                            f"({type(exc).__name__}: {str(exc)[:FAILURE_CHARS]}); it is bracketed by the two points")
         bifs.append({"index": i + 1, "lam": float(y[-1]), "x": y[:-1], "kind": kind, "status": status,
                      "precision": float(prec * abs(lam[i + 1] - lam[i]))})
     # de-duplicate: a fold point changes the count on one side only
@@ -114,7 +129,11 @@ def branch_stability(system, lam, xs, fold_indices=(), options: StabilityOptions
         if key not in seen:
             seen.add(key)
             unique.append(b)
-    return StabilityResult(stable, M, unique)
+    return StabilityResult(stable, M, unique, unknown, failures)
+
+
+#: characters of an exception's text quoted in a failure note
+FAILURE_CHARS = 120
 
 
 def insert_bifurcations(system, lam, xs, stab, fold_idx, options: StabilityOptions):
@@ -146,7 +165,8 @@ def insert_bifurcations(system, lam, xs, stab, fold_idx, options: StabilityOptio
     n_ins = np.zeros(len(lam) + 1, dtype=int)
     for b in inserts:
         n_ins[b["index"]:] += 1
-    new_lam, new_x, new_stable, new_mu = [], [], [], []
+    new_lam, new_x, new_stable, new_mu, new_unknown = [], [], [], [], []
+    unknown = stab.unknown if stab.unknown is not None else np.zeros(len(lam), dtype=bool)
     rows = []
     k = 0
     mu_cols = stab.multipliers.shape[1]
@@ -159,17 +179,20 @@ def insert_bifurcations(system, lam, xs, stab, fold_idx, options: StabilityOptio
             new_stable.append(False)
             mu = point_multipliers(system, b["x"], b["lam"], options)
             new_mu.append(np.pad(mu, (0, max(mu_cols - mu.size, 0)), constant_values=np.nan)[:mu_cols])
+            new_unknown.append(bool(unknown_points([mu])[0]))
             k += 1
         new_lam.append(lam[i])
         new_x.append(xs[i])
         new_stable.append(bool(stab.stable[i]))
         new_mu.append(stab.multipliers[i])
+        new_unknown.append(bool(unknown[i]))
     new_folds = [int(i + n_ins[i]) for i in fold_idx]
     for b in stab.bifurcations:
         if b["kind"] == "fold":
             rows.append(dict(b, index=int(b["index"] + n_ins[b["index"]])))
     rows.sort(key=lambda r: r["index"])
-    out = StabilityResult(np.array(new_stable), np.array(new_mu).reshape(len(new_lam), mu_cols), rows)
+    out = StabilityResult(np.array(new_stable), np.array(new_mu).reshape(len(new_lam), mu_cols), rows,
+                          np.array(new_unknown, dtype=bool), list(stab.failures))
     return new_lam, new_x, out, new_folds, rows
 
 
@@ -224,6 +247,12 @@ def attach_stability(branch: Branch, stab: StabilityResult, bif_rows) -> Branch:
     """
     branch.arrays["stable"] = np.asarray(stab.stable, dtype=bool)
     branch.arrays["multipliers"] = stab.multipliers
+    if stab.unknown is not None and stab.unknown.any():
+        branch.arrays["stability_unknown"] = np.asarray(stab.unknown, dtype=bool)
+    if stab.failures:
+        note = "; ".join(stab.failures)
+        branch.attrs["failure"] = note
+        branch.attrs["message"] = f"{branch.attrs.get('message', '')}; {note}".lstrip("; ")
     if bif_rows:
         idx = np.array([b["index"] for b in bif_rows], dtype=int)
         branch.bifurcations = Table(omega=np.array([b["lam"] for b in bif_rows]), amplitude=branch.amplitude[idx],

@@ -53,7 +53,11 @@ def locate_on_chord(system, ya, yb, kind, options, copts, mu_a, mu_b):
     def test(s):
         y, _, _ = correct_on_chord(system, ya, yb - ya, s, tol=copts.xtol, x_floor=copts.x_floor,
                                    max_iter=2 * copts.max_iter)
-        return test_value(point_multipliers(system, y[:-1], y[-1], options), kind, options.test_real_tol), y
+        mu = point_multipliers(system, y[:-1], y[-1], options)
+        if mu.size and np.all(np.isnan(mu)):
+            raise FloatingPointError(f"the multipliers at the trial point Omega = {y[-1]:.8g} cannot be computed "
+                                     "(a variational system that is not finite)")
+        return test_value(mu, kind, options.test_real_tol), y
 
     a, b = 0.0, 1.0
     fa, y_a = test_value(mu_a, kind, options.test_real_tol), ya

@@ -16,6 +16,11 @@ from ..options import StabilityOptions
 from .hill import floquet_exponents_batch, floquet_multipliers
 from .monodromy import fastest_frequency, mean_matrix, monodromy_multipliers
 
+#: what a point's stability computation may raise when its variational system is not finite
+#: (an infinite slope of a law with an exponent below 1 at a zero of its argument); the point
+#: then gets NaN multipliers: its stability is unknown (:func:`unknown_points`)
+NUMERICAL_ERRORS = (np.linalg.LinAlgError, FloatingPointError, ArithmeticError, ValueError)
+
 
 def hill_harmonics(system, options: StabilityOptions, n_states: int) -> int:
     """H_s of the Hill matrix: the requested (or the solution's) H, capped by ``options.max_size``.
@@ -117,7 +122,8 @@ def points_multipliers(system, xs, lams, options: StabilityOptions, should_stop=
     Returns
     -------
     list of complex arrays, or None
-        One (n,) array per point; None when ``should_stop()`` became true.
+        One (n,) array per point (all NaN where they cannot be computed,
+        :func:`unknown_points`); None when ``should_stop()`` became true.
 
     Raises
     ------
@@ -133,20 +139,56 @@ def points_multipliers(system, xs, lams, options: StabilityOptions, should_stop=
         if should_stop is not None and should_stop():
             return None
         Hs = hill_harmonics(system, options, psys.n)
-        if choose_method(system, psys, Hs, options) == "monodromy":
-            out[i] = _monodromy(psys, options)
-        else:
-            groups.setdefault((psys.n, psys.B.shape[0], Hs), []).append((i, psys))
+        try:
+            if choose_method(system, psys, Hs, options) == "monodromy":
+                out[i] = _monodromy(psys, options)
+            else:
+                groups.setdefault((psys.n, psys.B.shape[0], Hs), []).append((i, psys))
+        except InputError:
+            raise
+        except NUMERICAL_ERRORS:
+            out[i] = _unknown(psys.n)
     chunk = options.hill_chunk
     for (_, _, Hs), items in groups.items():
         for start in range(0, len(items), chunk):
             part = items[start:start + chunk]
             if should_stop is not None and should_stop():
                 return None
-            exps = floquet_exponents_batch([ps for _, ps in part], Hs, options.sorting)
-            for (i, ps), ex in zip(part, exps):
-                out[i] = np.exp(ex * ps.period)
+            for i, mu in _hill_chunk(part, Hs, options):
+                out[i] = mu
     return out
+
+
+def _unknown(n: int) -> np.ndarray:
+    return np.full(n, np.nan, dtype=complex)
+
+
+def _hill_chunk(part, Hs, options):
+    """(index, multipliers) of a chunk of Hill problems; one that fails is retried point by point."""
+    try:
+        exps = floquet_exponents_batch([ps for _, ps in part], Hs, options.sorting)
+        return [(i, np.exp(ex * ps.period)) for (i, ps), ex in zip(part, exps)]
+    except InputError:
+        raise
+    except NUMERICAL_ERRORS:
+        if len(part) == 1:
+            return [(part[0][0], _unknown(part[0][1].n))]
+        return [r for item in part for r in _hill_chunk([item], Hs, options)]
+
+
+def unknown_points(mus) -> np.ndarray:
+    """Per point: True when its stability could not be computed (all its multipliers NaN).
+
+    Parameters
+    ----------
+    mus : sequence of arrays
+        Multipliers per point (:func:`points_multipliers`).
+
+    Returns
+    -------
+    (n,) bool array
+    """
+    return np.array([np.size(m) > 0 and bool(np.all(np.isnan(m))) for m in mus], dtype=bool)
 
 
 def point_multipliers(system, x, lam, options: StabilityOptions):
@@ -166,7 +208,8 @@ def point_multipliers(system, x, lam, options: StabilityOptions):
     -------
     (n,) complex array
         Largest modulus first; n is the state size of the variational system
-        (2 ndof for MDOF models; 2 + 2 n_kept_modes for the ship).
+        (2 ndof for MDOF models; 2 + 2 n_kept_modes for the ship).  All NaN when they
+        cannot be computed (a variational system that is not finite).
 
     Raises
     ------
@@ -189,9 +232,14 @@ def point_multipliers(system, x, lam, options: StabilityOptions):
     H = system.harmonics if options.harmonics is None else options.harmonics
     psys = system.variational_system(x, lam, 2 * H, mode_cutoff=options.mode_cutoff)
     Hs = hill_harmonics(system, options, psys.n)
-    if choose_method(system, psys, Hs, options) == "monodromy":
-        return _monodromy(psys, options)
-    return floquet_multipliers(psys, Hs, options.sorting)
+    try:
+        if choose_method(system, psys, Hs, options) == "monodromy":
+            return _monodromy(psys, options)
+        return floquet_multipliers(psys, Hs, options.sorting)
+    except InputError:
+        raise
+    except NUMERICAL_ERRORS:
+        return _unknown(psys.n)
 
 
 def stack_multipliers(mus) -> np.ndarray:
@@ -231,4 +279,5 @@ def is_stable(mu, options: StabilityOptions) -> bool:
 
 
 __all__ = ["points_multipliers", "point_multipliers", "stack_multipliers", "hill_harmonics", "choose_method",
+           "unknown_points",
            "is_stable"]
