@@ -88,13 +88,25 @@ class AttributeReader:
         -------
         int, float, bool, str, or the parsed JSON
         """
+        aid, cls, here = self._open(obj, name, where, default is _MISSING)
+        if aid is None:
+            return default
+        out = np.empty((), dtype=aid.dtype)
+        try:
+            aid.read(out)
+        except (OSError, ValueError, TypeError) as exc:
+            self.fail(f"attribute {here}: cannot be read ({exc})")
+        return self._convert(out[()], cls, kind, here)
+
+    def _open(self, obj, name: str, where: str, required: bool):
+        """(attribute id, data class, path) after the shape, size and type checks; (None, None, path) if absent."""
         here = f"{where.rstrip('/')}/.{name}" if where != "/" else f"/.{name}"
         try:
             aid = h5py.h5a.open(obj, name.encode("utf-8", "surrogateescape"))
         except (KeyError, RuntimeError):
-            if default is _MISSING:
+            if required:
                 self.fail(f"attribute {here}: missing")
-            return default
+            return None, None, here
         shape, dtype = aid.shape, aid.dtype
         if shape != ():
             self.fail(f"attribute {here}: " + ("an empty attribute" if shape is None else
@@ -104,12 +116,31 @@ class AttributeReader:
         cls = data_class(dtype)
         if cls is None:
             self.fail(f"attribute {here}: of HDF5 type {dtype}; expected a number, a boolean or a string")
-        out = np.empty((), dtype=dtype)
-        try:
-            aid.read(out)
-        except (OSError, ValueError, TypeError) as exc:
-            self.fail(f"attribute {here}: cannot be read ({exc})")
-        return self._convert(out[()], cls, kind, here)
+        return aid, cls, here
+
+    def attr_type(self, obj, name: str, kind: str, where: str) -> None:
+        """Check attribute ``name`` (when present) against ``kind`` without reading it (what a summary skips).
+
+        Parameters
+        ----------
+        obj : h5py.h5g.GroupID
+        name : str
+        kind : str
+            As for :meth:`attr`.
+        where : str
+            The object's path, for messages.
+        """
+        _, cls, here = self._open(obj, name, where, False)
+        if cls is None:
+            return
+        wanted = {S.STR: S.STRING_DATA, S.TEXT: S.STRING_DATA, S.JSON: S.STRING_DATA, S.BOOL: S.BOOL_DATA,
+                  S.INT: S.INDEX_DATA}.get(kind)
+        if wanted is not None and cls != wanted:
+            self.fail(f"attribute {here}: a {cls} value; expected {wanted} data")
+        if kind == S.REAL and cls not in (S.REAL_DATA, S.INDEX_DATA):
+            self.fail(f"attribute {here}: a {cls} value; expected a number")
+        if cls == S.COMPLEX_DATA:
+            self.fail(f"attribute {here}: a complex number; expected a real number, a boolean or a string")
 
     def _convert(self, v, cls: str, kind: str, here: str):
         if kind == S.SCALAR:

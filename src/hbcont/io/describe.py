@@ -64,6 +64,7 @@ def describe(path, full: bool | None = None) -> dict:
     with CheckedFile(path) as cf:
         info = {k: cf.attr(cf.root, k, S.ROOT_ATTRS.get(k, S.SCALAR), "/") for k in cf.attr_names(cf.root, "/")
                 if k != "config"}
+        cf.attr_type(cf.root, "config", S.TEXT, "/")
         cases = _case_groups(cf)
         total = len(cf.names(cf.branches, "/branches")) + sum(len(cf.names(bg, f"{w}/branches"))
                                                              for _, w, _, bg in cases if bg is not None)

@@ -22,10 +22,8 @@ SUMMARY_DATASETS = ("amplitude", "balance", "stable", "param_value")
 SUMMARY_ATTRS = ("termination", "message", "harmonics", "period", "p", "q", "Omega0", "power_scale", "json_attrs",
                  "model", "param", "param_range", "direction", "stability")
 _TERMINATIONS = {t.value for t in Termination}
-
-
-def _scalar(v) -> bool:
-    return isinstance(v, (int, float, str, bool)) or v is None
+#: the counters the library reads back (``resume`` restarts with ``last_ds``)
+_COUNTERS = ("steps", "rejected", "linearize", "solves", "points", "last_ds")
 
 
 def _check_json_attrs(cf: CheckedFile, extra, n: int, where: str) -> dict:
@@ -41,11 +39,11 @@ def _check_json_attrs(cf: CheckedFile, extra, n: int, where: str) -> dict:
             if not (isinstance(v, list) and v and all(isinstance(s, int) and not isinstance(s, bool) and 0 <= s <= n
                                                       for s in v)):
                 cf.fail(f"{here}: counters.piece_starts must be a list of point indices from 0 to {n}")
-        elif isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+        elif key in _COUNTERS and (isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v)):
             cf.fail(f"{here}: counters.{key} is {quote(v)}; expected a finite number")
     options = extra.get("options", {})
-    if not isinstance(options, dict) or not all(_scalar(v) for v in options.values()):
-        cf.fail(f"{here}: options must be an object of numbers, strings and booleans")
+    if not isinstance(options, dict):
+        cf.fail(f"{here}: options is a {type(options).__name__}; expected an object")
     return extra
 
 
@@ -53,6 +51,7 @@ def _attributes(cf: CheckedFile, g, where: str, n: int, only=None) -> dict:
     attrs = {}
     for name in cf.attr_names(g, where):
         if name in ("name", "kind") or (only is not None and name not in only):
+            cf.attr_type(g, name, S.BRANCH_ATTRS.get(name, S.SCALAR), where)   # checked, not read
             continue
         v = cf.attr(g, name, S.BRANCH_ATTRS.get(name, S.SCALAR), where)
         if name == "json_attrs":
@@ -124,16 +123,22 @@ def read_branch(cf: CheckedFile, g, where: str, need=None) -> Branch:
     if need is None:
         cds = cf.dataset(g, "coefficients", f"{where}/coefficients", S.REAL_DATA, 2, n)
         coeffs = cf.read(cds, f"{where}/coefficients").astype(float)
-    else:
+    else:   # checked (type, shape, declared size), not read
+        cf.dataset(g, "coefficients", f"{where}/coefficients", S.REAL_DATA, 2, n)
         coeffs = np.zeros((n, 0))
     arrays = {}
     for k in cf.names(g, where):
-        if k in ("omega", "coefficients") or k in S.TABLES or (need is not None and k not in need):
+        if k in ("omega", "coefficients") or k in S.TABLES:
             continue
         if not cf.is_dataset(g, k, f"{where}/{k}"):
+            if k in S.POINT_DATASETS:
+                cf.fail(f"{where}/{k}: a group; expected a dataset")
             continue                     # sub-groups other than the tables are not ours to read
         classes, rank = S.POINT_DATASETS.get(k, (S.OTHER_POINT_CLASSES, S.OTHER_POINT_RANKS))
-        arr = cf.read(cf.dataset(g, k, f"{where}/{k}", classes, rank, n), f"{where}/{k}")
+        data = cf.dataset(g, k, f"{where}/{k}", classes, rank, n)
+        if need is not None and k not in need:
+            continue
+        arr = cf.read(data, f"{where}/{k}")
         arrays[k] = arr.astype(float) if arr.dtype.kind in "iu" else arr
     attrs = _attributes(cf, g, where, n, None if need is None else SUMMARY_ATTRS)
     tables = {t: tab for t in S.TABLES if (tab := _table(cf, g, t, n, where, need is not None)) is not None}
