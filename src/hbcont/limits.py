@@ -21,3 +21,6 @@ MAX_CONTINUATION_STEPS = 10 ** 7
 MAX_RAMP_WINDOWS = 10 ** 6
 #: the deepest nesting of tables and arrays in a config or study file (a section table is level 2)
 MAX_NESTING = 16
+#: the widest ratio of like quantities of the ship (wave amplitude and wavelength to the hull
+#: length, equipment mass to the displacement): beyond it the model's scales overflow
+MAX_SCALE_RATIO = 1e12

@@ -5,7 +5,7 @@ import numpy as np
 
 from ..branch import Branch
 from ..config import load_config
-from ..errors import ConvergenceError, Termination
+from ..errors import ConvergenceError, InputError, Termination
 from ..options import NewtonOptions, PieceOptions, StabilityOptions
 from ..problem import build_system
 from ..solvers.newton import newton
@@ -65,7 +65,7 @@ def solve(config, omega: float, *, x0=None, stability: bool = True, name: str = 
     system = build_system(cfg)
     opts = newton_options or NewtonOptions()
     same = PieceOptions().same_rtol
-    starts = [np.asarray(x0, dtype=float)] if x0 is not None else system.candidate_starts(omega)
+    starts = [_start(x0, system.n_unknowns)] if x0 is not None else system.candidate_starts(omega)
     sols = []
     for s0 in starts:
         r = newton(lambda z: system.linearize(z, omega, False)[:2], s0, opts,
@@ -84,3 +84,15 @@ def solve(config, omega: float, *, x0=None, stability: bool = True, name: str = 
         b.arrays["stable"] = np.array([is_stable(m, sopts) for m in mus])
         b.arrays["multipliers"] = stack_multipliers(mus)
     return b
+
+
+def _start(x0, n: int) -> np.ndarray:
+    """``x0`` as a finite float vector of the system's length ``n``, else :class:`InputError`."""
+    try:
+        x = np.asarray(x0, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError("x0", x0, f"give {n} real numbers (the unknowns of the harmonic balance)") from None
+    if x.shape != (n,) or not np.all(np.isfinite(x)):
+        raise InputError("x0", f"an array of shape {x.shape}", f"give {n} finite real numbers (the unknowns of the "
+                         "harmonic balance)")
+    return x

@@ -10,6 +10,7 @@ from ..errors import InputError, Termination, one_line
 from ..options import ContinuationOptions, PieceOptions, StabilityOptions
 from ..problem import build_system
 from ..stability.branch import attach_stability, stability_of_points
+from ..checks import callback
 from ._common import check_option_types, check_result, choice, continuation_options
 
 
@@ -69,6 +70,7 @@ def trace(config, *, harmonics: int | None = None, omega_min: float | None = Non
     (2, 'reached-end')
     """
     choice("direction", direction, ("up", "down"))
+    callback("should_stop", should_stop)
     check_option_types(options=(options, ContinuationOptions), stability_options=(stability_options, StabilityOptions))
     if name is not None:
         validate_name(name)
@@ -192,6 +194,6 @@ def branch_of(system, lam, xs, *, name, kind, attrs, termination) -> Branch:
         note = f"observables failed ({type(exc).__name__}: {one_line(str(exc))}); the points are kept without them"
         attrs = dict(attrs, failure="; ".join(filter(None, [attrs.get("failure"), note])))
         attrs["message"] = f"{attrs.get('message', '')}; {note}"
-        coeffs = np.array([system.coefficients(x) for x in xs]).reshape(len(lam), -1)
+        coeffs = np.array([system.coefficients(x) for x in xs]).reshape(len(lam), -1) if len(lam) else np.zeros((0, 0))
         return Branch(name=name, kind=kind, omega=np.asarray(lam, dtype=float), coefficients=coeffs,
                       attrs=dict(system.attrs(), **attrs), termination=termination)

@@ -33,7 +33,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .beam import FreeFreeBeamModes
-from .ship_parameters import EquipmentParameters, IsolatorParameters, ShipParameters, WaveParameters
+from .ship_parameters import EquipmentParameters, IsolatorParameters, ShipParameters, WaveParameters, check_scales
 
 
 @dataclass(frozen=True)
@@ -118,6 +118,7 @@ class ShipModel:
         equipment = equipment or EquipmentParameters()
         isolator = isolator or IsolatorParameters()
         wave = wave or WaveParameters()
+        check_scales(ship, equipment, wave)
         a = wave.amplitude
         M = equipment.mass
         modes = FreeFreeBeamModes(ship.length, ship.elastic_modes)

@@ -7,7 +7,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..checks import check, integer, nonnegative, positive, real
-from ..limits import MAX_ELASTIC_MODES, MAX_EXPONENT
+from ..errors import InputError
+from ..limits import MAX_ELASTIC_MODES, MAX_EXPONENT, MAX_SCALE_RATIO
 
 
 @dataclass(frozen=True)
@@ -142,3 +143,28 @@ class WaveParameters:
     def __post_init__(self):
         positive("wave.amplitude", self.amplitude)
         positive("wave.wavelength", self.wavelength)
+
+
+def check_scales(ship: ShipParameters, equipment: EquipmentParameters, wave: WaveParameters) -> None:
+    """Ratios of like quantities within :data:`~hbcont.limits.MAX_SCALE_RATIO` (the model's arithmetic stays finite).
+
+    ``1/R <= a / L, lambda / L, M / M_b <= R``: beyond, ``M a^2 Omega0^3`` or the wave
+    integrals of ``k L = 2 pi L / lambda`` overflow.
+
+    Parameters
+    ----------
+    ship : ShipParameters
+    equipment : EquipmentParameters
+    wave : WaveParameters
+
+    Raises
+    ------
+    InputError
+        Naming the key whose ratio is out of range.
+    """
+    for key, value, ref, ref_key in (("wave.amplitude", wave.amplitude, ship.length, "ship.length"),
+                                     ("wave.wavelength", wave.wavelength, ship.length, "ship.length"),
+                                     ("equipment.mass", equipment.mass, ship.mass, "ship.mass")):
+        ratio = value / ref
+        if not 1.0 / MAX_SCALE_RATIO <= ratio <= MAX_SCALE_RATIO:
+            raise InputError(key, value, f"must be within a factor {MAX_SCALE_RATIO:g} of {ref_key} = {ref:g}")
