@@ -47,6 +47,8 @@ def cmd_folds(args, stop):
     log = {"auto": None, "yes": True, "no": False}[args.log]
     curves = api.fold_curves(cfg, args.param, tuple(args.range), harmonics=args.harmonics, log=log,
                              should_stop=stop)
+    if not curves and stop():
+        raise Interrupted(f"folds interrupted by signal {stop.signal} before a fold curve was traced; nothing was saved")
     if not curves:
         raise Failure(f"no fold found for {args.param} in [{args.range[0]:g}, {args.range[1]:g}] "
                        f"(the response curve has no jump there); nothing was saved")
