@@ -62,6 +62,16 @@ def test_grid_values_that_print_alike_are_never_silently_dropped(tmp_path, value
         assert float(name.split("=")[1]) == over["duffing.force"], (name, over)
 
 
+def test_a_large_study_warns_and_is_not_refused(tmp_path):
+    from hbcont.parametric.spec import WARN_CASES, StudyWarning, parse_study
+    p = tmp_path / "s.toml"
+    values = ", ".join(repr(0.1 + 1e-4 * i) for i in range(WARN_CASES + 1))
+    p.write_text(DUFFING_TOML + f'[study]\n[study.grid]\n"duffing.force" = [{values}]\n')
+    with pytest.warns(StudyWarning, match=f"{WARN_CASES + 1} cases"):
+        spec = parse_study(p)
+    assert len(spec.cases) == WARN_CASES + 1
+
+
 # ====================================================================== 4. config and arguments
 
 
