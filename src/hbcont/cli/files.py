@@ -73,7 +73,12 @@ def strict_json(value):
 def cmd_info(args, stop):
     """``hbcont info FILE``: describe an hbcont HDF5 file (``--json`` for machine-readable output)."""
     from ..io.describe import FULL_LIMIT, describe
+    from ..io.orbit_file import load_orbits
+    from .orbit import orbit_line
     data = describe(args.file, full=True if args.full else None)
+    orbits = load_orbits(args.file)
+    if orbits:
+        data["orbits"] = [o.summary() for o in orbits.values()]
     if args.json:
         print(json.dumps(strict_json(data), indent=2, default=str, allow_nan=False))
         return
@@ -83,6 +88,8 @@ def cmd_info(args, stop):
         print(f"  (more than {FULL_LIMIT} branches: one line each; --full for every summary)")
     for s in data["branches"]:
         print(text_summary(s, indent="  "))
+    for o in orbits.values():
+        print(orbit_line(o, indent="  orbit "))
     for c in data.get("cases", []):
         print(f"  case {c['name']}: {c['status']}" + (f" ({c['error']})" if c["error"] else "")
               + f", {c['seconds']:.2f} s")

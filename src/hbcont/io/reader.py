@@ -75,7 +75,7 @@ def _table(cf: CheckedFile, g, t: str, n: int, where: str, lazy: bool = False):
         if lazy and length == 0:
             return None            # an empty table: the other columns are not needed
         here = f"{where}/{t}/{col}"
-        classes = S.STRING_DATA if col in S.STRING_COLUMNS else S.INDEX_DATA if col in S.INDEX_COLUMNS \
+        classes = S.STRING_DATA if col in S.STRING_COLUMNS else S.INDEX_DATA if col in S.INDEX_COLUMNS + S.INT_COLUMNS \
             else S.OTHER_COLUMN_CLASSES
         ds = cf.dataset(tg, col, here, classes, 1, length)
         length = ds.shape[0]
@@ -84,6 +84,8 @@ def _table(cf: CheckedFile, g, t: str, n: int, where: str, lazy: bool = False):
             arr = arr.astype(np.int64)
             if arr.size and (arr.min() < 0 or arr.max() >= n):
                 cf.fail(f"{here}: point indices outside 0..{n - 1}")
+        elif col in S.INT_COLUMNS:
+            arr = arr.astype(np.int64)
         elif arr.dtype.kind in "iuf":
             arr = arr.astype(float)
         cols[col] = arr

@@ -55,9 +55,11 @@ POINT_DATASETS = {"omega": (REAL_DATA, 1), "coefficients": (REAL_DATA, 2), "ampl
 OTHER_POINT_CLASSES = (REAL_DATA, BOOL_DATA, COMPLEX_DATA)
 OTHER_POINT_RANKS = (1, 2)
 #: the special-point tables: sub-groups of 1-D columns of equal length
-TABLES = ("folds", "bifurcations", "jumps", "cusps")
-STRING_COLUMNS = ("status", "kind", "cause")
+TABLES = ("folds", "bifurcations", "jumps", "cusps", "landings")
+STRING_COLUMNS = ("status", "kind", "cause", "from_kind", "branch")
 INDEX_COLUMNS = ("index",)
+#: integer columns that are not point indices of this branch (kept as integers)
+INT_COLUMNS = ("period", "branch_index")
 OTHER_COLUMN_CLASSES = (REAL_DATA, BOOL_DATA, STRING_DATA)
 
 # ------------------------------------------------------------------ limits

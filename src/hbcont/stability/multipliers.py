@@ -14,6 +14,7 @@ import numpy as np
 from ..errors import InputError
 from ..options import StabilityOptions
 from .hill import floquet_exponents_batch, floquet_multipliers
+from .hill_sorting import multipliers_of
 from .monodromy import fastest_frequency, mean_matrix, monodromy_multipliers
 
 #: what a point's stability computation may raise when its variational system is not finite
@@ -167,7 +168,7 @@ def _hill_chunk(part, Hs, options):
     """(index, multipliers) of a chunk of Hill problems; one that fails is retried point by point."""
     try:
         exps = floquet_exponents_batch([ps for _, ps in part], Hs, options.sorting)
-        return [(i, np.exp(ex * ps.period)) for (i, ps), ex in zip(part, exps)]
+        return [(i, multipliers_of(ex, ps.Omega)) for (i, ps), ex in zip(part, exps)]
     except InputError:
         raise
     except NUMERICAL_ERRORS:

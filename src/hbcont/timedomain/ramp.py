@@ -49,11 +49,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..branch import Branch, Table
+from ..branch import Branch
 from ..checks import check
 from ..errors import InputError, RampStatus, SteadyStateStatus
 from ..limits import MAX_RAMP_WINDOWS
 from ..options import RampOptions
+from ..table import Table
 from .equations import as_ode, fourier_coefficients
 from .integrate import integrate, ivp_settings
 from .ramp_jumps import detect_jumps
