@@ -288,3 +288,34 @@ def test_tampered_study_files_are_refused(cli, study_file, tmp_path, attack):
         STUDY_ATTACKS[attack](f, "cases/" + sorted(f["cases"])[0] if "cases" in f else None)
     assert_error(cli("info", p), 2, "not a valid hbcont file")
     assert_error(cli("study", spec, "--resume", "-o", p), 2, "not a valid hbcont file")
+
+
+@pytest.fixture(scope="module")
+def orbit_file(tmp_path_factory):
+    from hbcont.io.orbit_file import save_orbits
+    root = tmp_path_factory.mktemp("orbit")
+    p = root / "orbit.h5"
+    save_orbits(hbcont.orbits(DUFFING, 0.8, stability=False), p)
+    return p
+
+
+ORBIT_ATTACKS = {
+    "external-T": lambda f, o: _replace(f, f"{o}/T", _external("/etc/passwd", "/x")),
+    "soft-loop-delta": lambda f, o: _replace(f, f"{o}/delta", _soft(f"/{o}/delta")),
+    "omega-an-array": lambda f, o: f[o].attrs.__setitem__("omega", np.arange(3.0)),
+    "compound-P_in": lambda f, o: _replace(f, f"{o}/P_in", _data(np.zeros(3, dtype=[("a", "f8")]))),
+    "bomb-delta": lambda f, o: _replace(f, f"{o}/delta", _empty((10 ** 9,), chunks=(10 ** 5,))),
+    "deep-json": lambda f, o: f[o].attrs.__setitem__("json_attrs", "[" * 100_000 + "]" * 100_000),
+}
+
+
+@pytest.mark.parametrize("attack", list(ORBIT_ATTACKS))
+def test_tampered_orbits_are_refused(cli, orbit_file, tmp_path, attack):
+    p = tmp_path / "o.h5"
+    shutil.copy(orbit_file, p)
+    with h5py.File(p, "r+") as f:
+        ORBIT_ATTACKS[attack](f, "orbits/" + sorted(f["orbits"])[0])
+    assert_error(cli("info", p), 2, "not a valid hbcont file")
+    with pytest.raises(hbcont.InputError, match="not a valid hbcont file"):
+        from hbcont.io.orbit_file import load_orbits
+        load_orbits(p)
