@@ -92,7 +92,7 @@ def good(tmp_path_factory):
     return root
 
 
-@SETTINGS
+@settings(SETTINGS, max_examples=N_HDF5)
 @given(st.lists(mutation, min_size=1, max_size=3))
 def test_mutated_hdf5_files_exit_0_or_2(capsys, good, mutations):
     p = good / "mutated.h5"
@@ -127,7 +127,7 @@ study_text = st.one_of(
 )
 
 
-@SETTINGS
+@settings(SETTINGS, max_examples=N_STUDY)
 @given(study_text)
 def test_random_study_files_parse_or_raise_input_error(tmp_path_factory, body):
     from hbcont.parametric.spec import parse_study
