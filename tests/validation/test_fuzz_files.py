@@ -101,7 +101,7 @@ def test_mutated_hdf5_files_exit_0_or_2(capsys, good, mutations):
         with h5py.File(p, "r+") as f:
             for m in mutations:
                 _apply(f, *m)
-    except (ValueError, TypeError, KeyError, OSError, OverflowError):
+    except (ValueError, TypeError, KeyError, OSError, OverflowError, RuntimeError):
         hypothesis.assume(False)     # h5py cannot write this mutation: nothing to read
     for argv in (["info", p], ["info", "--json", p]):
         t0 = time.monotonic()

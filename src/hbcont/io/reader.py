@@ -91,6 +91,9 @@ def _table(cf: CheckedFile, g, t: str, n: int, where: str, lazy: bool = False):
         cols[col] = arr
     if "self" in cols:
         cf.fail(f"{where}/{t}/self: a column name the reader does not accept")
+    missing = [c for c in S.REQUIRED_COLUMNS[t] if c not in cols]
+    if length and missing:
+        cf.fail(f"{where}/{t}: {length} rows without the column(s) {missing}")
     return Table(**cols) if cols else None
 
 

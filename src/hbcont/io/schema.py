@@ -58,6 +58,12 @@ OTHER_POINT_RANKS = (1, 2)
 TABLES = ("folds", "bifurcations", "jumps", "cusps", "landings")
 STRING_COLUMNS = ("status", "kind", "cause", "from_kind", "branch")
 INDEX_COLUMNS = ("index",)
+#: the columns a table with rows must have (the readers and ``hbcont info`` use them)
+REQUIRED_COLUMNS = {"folds": ("omega", "amplitude", "index"), "bifurcations": ("omega", "amplitude", "index", "kind"),
+                    "cusps": ("param_value", "omega", "amplitude", "status"),
+                    "jumps": ("omega_before", "omega_after", "amplitude_before", "amplitude_after", "index", "cause"),
+                    "landings": ("omega", "from_kind", "period", "kind", "amplitude", "peak", "E_k", "P_in", "branch",
+                                 "index", "branch_index", "omega_landed")}
 #: integer columns that are not point indices of this branch (kept as integers)
 INT_COLUMNS = ("period", "branch_index")
 OTHER_COLUMN_CLASSES = (REAL_DATA, BOOL_DATA, STRING_DATA)
