@@ -1,7 +1,7 @@
 """What the drivers share: option-type checks, the continuation options of a config, the failure rule."""
 from __future__ import annotations
 
-from ..checks import check, real
+from ..checks import check, frequency  # noqa: F401  (re-exported: the drivers' frequency check)
 from ..errors import ConvergenceError, InputError
 from ..options import ContinuationOptions
 
@@ -22,30 +22,6 @@ def check_option_types(**pairs):
     for name, (value, cls) in pairs.items():
         if value is not None and not isinstance(value, cls):
             raise InputError(name, type(value).__name__, f"pass a hbcont.options.{cls.__name__} (or None)")
-
-
-def frequency(name: str, value) -> float:
-    """``value`` as a finite frequency > 0.
-
-    Parameters
-    ----------
-    name : str
-        The argument named in the message.
-    value : object
-
-    Returns
-    -------
-    float
-
-    Raises
-    ------
-    InputError
-        For a non-number, a bool, a non-finite value or a value <= 0.
-    """
-    allowed = "use a frequency > 0"
-    v = real(name, value, allowed)
-    check(name, value, v > 0, allowed)
-    return v
 
 
 def choice(name: str, value, options) -> str:
@@ -108,7 +84,9 @@ def check_result(branch, raise_on_failure: bool):
     """Raise :class:`ConvergenceError` (carrying the branch) when it failed and the caller asked for that.
 
     A branch fails when its termination is neither a success nor a user stop
-    (:attr:`hbcont.errors.Termination.failed`).
+    (:attr:`hbcont.errors.Termination.failed`), or when something failed after the
+    points were computed (``attrs["failure"]``: stability, a bifurcation location, the
+    observables); the branch is complete as far as it goes and carried by the error.
 
     Parameters
     ----------
@@ -127,4 +105,6 @@ def check_result(branch, raise_on_failure: bool):
     """
     if raise_on_failure and branch.termination is not None and branch.termination.failed:
         raise ConvergenceError(branch.message, partial=branch)
+    if raise_on_failure and branch.attrs.get("failure"):
+        raise ConvergenceError(str(branch.attrs["failure"]), partial=branch)
     return branch

@@ -52,6 +52,8 @@ def cmd_folds(args, stop):
     log = {"auto": None, "yes": True, "no": False}[args.log]
     curves = api.fold_curves(cfg, args.param, tuple(args.range), harmonics=args.harmonics, log=log,
                              should_stop=stop, progress=args.progress)
+    if not curves and stop():
+        raise Interrupted(f"folds interrupted by signal {stop.signal} before a fold curve was traced; nothing was saved")
     if not curves:
         raise Failure(f"no fold found for {args.param} in [{args.range[0]:g}, {args.range[1]:g}] "
                        f"(the response curve has no jump there); nothing was saved")
@@ -71,7 +73,7 @@ def cmd_timesim(args, stop):
     check_output(args.output)
     b = run_branch(lambda st: api.timesim(args.config, args.omega, harmonics=args.harmonics,
                                            start="hb" if args.from_hb else "rest",
-                                           name=args.name or "timesim", progress=args.progress),
+                                           name=args.name or "timesim", should_stop=st, progress=args.progress),
                    args.output, stop, "timesim")
     print(f"timesim at Omega = {args.omega:g}: {b.attrs.get('periods')} periods, amplitude {b.amplitude[0]:.6g}, "
           f"{b.termination}; saved to {args.output}")
@@ -82,7 +84,8 @@ def cmd_ramp(args, stop):
     check_output(args.output)
     b = run_branch(lambda st: api.ramp(args.config, args.direction, rate=args.rate, name=args.name,
                                         start="rest" if args.from_rest else "hb",
-                                        omega_min=args.omega_min, omega_max=args.omega_max, progress=args.progress),
+                                        omega_min=args.omega_min, omega_max=args.omega_max, should_stop=st,
+                                        progress=args.progress),
                     args.output, stop, "ramp")
     print(one_line(b, args.output))
     for j in b.jumps.rows():

@@ -16,14 +16,19 @@ import numpy as np
 
 from .._version import __version__
 from ..branch import validate_name
-from ..errors import FileFormatError, InputError
+from ..errors import InputError
 from ..postprocess.orbit import Orbit
-from .hdf5 import _attr_value, _check_file, _json_default, _root_attrs, _write_atomically
+from . import schema as S
+from .hdf5 import _attr_value, _json_default, _root_attrs, check_file
+from .safe_write import locked, write_atomically
+from .validate import CheckedFile
 
 #: the datasets every stored orbit has
 REQUIRED = ("T", "coefficients")
 #: attributes of an orbit group that are fields of :class:`Orbit`, not entries of ``attrs``
 _FIELDS = ("name", "omega", "period", "harmonics", "hbcont_version", "json_attrs")
+#: datasets over a hull or an element grid, not over T (their last dimension is not len(T))
+_PROFILES = ("stations", "x", "p_in_mean")
 
 
 def save_orbits(orbits, path, *, append: bool = True) -> Path:
@@ -55,9 +60,6 @@ def save_orbits(orbits, path, *, append: bool = True) -> Path:
             raise InputError("orbits", type(o).__name__, "pass Orbit objects (hbcont.orbits)")
         validate_name(o.name)
     path = Path(path)
-    keep = append and path.exists()
-    if keep:
-        _check_file(path)
 
     def fill(f):
         config = next((o.attrs.get("config") for o in items if o.attrs.get("config")), "")
@@ -70,7 +72,11 @@ def save_orbits(orbits, path, *, append: bool = True) -> Path:
                 del group[o.name]
             write_orbit(group.create_group(o.name, track_order=True), o)
 
-    return _write_atomically(path, fill, copy_from=path if keep else None)
+    with locked(path):        # read-modify-write under the output's lock (io/safe_write)
+        keep = append and path.exists()
+        if keep:
+            check_file(path)
+        return write_atomically(path, fill, copy_from=path if keep else None)
 
 
 def write_orbit(g: h5py.Group, o: Orbit):
@@ -105,12 +111,14 @@ def write_orbit(g: h5py.Group, o: Orbit):
         sg.create_dataset(k, data=np.asarray(v, dtype=float))
 
 
-def read_orbit(g: h5py.Group, where: str = "") -> Orbit:
-    """Read one orbit group, checking what it must hold.
+def read_orbit(cf: CheckedFile, g, where: str) -> Orbit:
+    """Read one orbit group, checked against the schema before its data is read (:mod:`hbcont.io.validate`).
 
     Parameters
     ----------
-    g : h5py.Group
+    cf : CheckedFile
+        The open file.
+    g : h5py.h5g.GroupID
         A group written by :func:`write_orbit`.
     where : str
         Its path in the file, for messages.
@@ -121,38 +129,37 @@ def read_orbit(g: h5py.Group, where: str = "") -> Orbit:
 
     Raises
     ------
-    FileFormatError
-        A missing ``T`` or ``coefficients``, missing ``omega``/``period`` attributes, a time
-        history whose last dimension is not len(T), or malformed ``json_attrs``.
+    InvalidFileError
+        A missing ``T`` or ``coefficients``, missing ``omega``/``period`` attributes, links,
+        datasets of the wrong type or rank, a time history whose last dimension is not len(T),
+        attributes of the wrong type, malformed ``json_attrs``, sizes above the reader's limits.
     """
-    for ds in REQUIRED:
-        if ds not in g or not isinstance(g[ds], h5py.Dataset):
-            raise FileFormatError(f"{where}/{ds}", "missing", "every orbit needs T and coefficients datasets")
-    for a in ("omega", "period"):
-        if a not in g.attrs:
-            raise FileFormatError(f"{where}.{a}", "missing", "every orbit has omega and period attributes")
-    T = np.asarray(g["T"][()], dtype=float)
-    if T.ndim != 1:
-        raise FileFormatError(f"{where}/T", f"shape {T.shape}", "expected a 1-D array (n_t,)")
+    T = cf.read(cf.dataset(g, "T", f"{where}/T", S.REAL_DATA, 1), f"{where}/T").astype(float)
+    coeffs = cf.read(cf.dataset(g, "coefficients", f"{where}/coefficients", S.REAL_DATA, 1),
+                     f"{where}/coefficients").astype(float)
     arrays = {}
-    for k in g:
-        if k in REQUIRED or not isinstance(g[k], h5py.Dataset):
+    for k in cf.names(g, where):
+        if k in REQUIRED or not cf.is_dataset(g, k, f"{where}/{k}"):
             continue
-        arrays[k] = g[k][()]
-    spectra = {k: g["spectra"][k][()] for k in g["spectra"]} if "spectra" in g else {}
-    attrs = {k: (v.item() if hasattr(v, "item") else v) for k, v in g.attrs.items() if k not in _FIELDS}
-    if "json_attrs" in g.attrs:
-        try:
-            extra = json.loads(g.attrs["json_attrs"])
-        except (TypeError, ValueError):
-            raise FileFormatError(f"{where}.json_attrs", "not JSON", "must be a JSON object of attributes") from None
-        if not isinstance(extra, dict):
-            raise FileFormatError(f"{where}.json_attrs", type(extra).__name__, "must be a JSON object of attributes")
-        attrs.update(extra)
-    return Orbit(name=str(g.attrs.get("name", Path(g.name).name)), omega=float(g.attrs["omega"]),
-                 period=int(g.attrs["period"]), harmonics=int(g.attrs.get("harmonics", 0)), T=T,
-                 coefficients=np.asarray(g["coefficients"][()], dtype=float), arrays=arrays, spectra=spectra,
-                 attrs=attrs)
+        data = cf.dataset(g, k, f"{where}/{k}", S.REAL_DATA, (1, 2))
+        if data.shape[-1] != T.shape[0] and k not in _PROFILES:
+            cf.fail(f"{where}/{k}: shape {data.shape}; expected last dimension len(T) = {T.shape[0]}")
+        arrays[k] = cf.read(data, f"{where}/{k}").astype(float)
+    spectra = {}
+    sg = cf.member(g, "spectra", "group", f"{where}/spectra", required=False)
+    if sg is not None:
+        for k in cf.names(sg, f"{where}/spectra"):
+            spectra[k] = cf.read(cf.dataset(sg, k, f"{where}/spectra/{k}", S.REAL_DATA, 1),
+                                 f"{where}/spectra/{k}").astype(float)
+    attrs = {k: cf.attr(g, k, S.SCALAR, where) for k in cf.attr_names(g, where) if k not in _FIELDS}
+    extra = cf.attr(g, "json_attrs", S.JSON, where, default={})
+    if not isinstance(extra, dict):
+        cf.fail(f"attribute {where}/.json_attrs: a JSON {type(extra).__name__}; expected an object")
+    attrs.update(extra)
+    return Orbit(name=cf.attr(g, "name", S.TEXT, where, default=where.rpartition("/")[2]),
+                 omega=cf.attr(g, "omega", S.REAL, where), period=cf.attr(g, "period", S.INT, where),
+                 harmonics=cf.attr(g, "harmonics", S.INT, where, default=0), T=T, coefficients=coeffs,
+                 arrays=arrays, spectra=spectra, attrs=attrs)
 
 
 def load_orbits(path) -> dict:
@@ -173,10 +180,9 @@ def load_orbits(path) -> dict:
     FileFormatError
         Not an hbcont file, or a malformed orbit group.
     """
-    path = _check_file(path)
-    with h5py.File(path, "r") as f:
-        if "orbits" not in f:
+    with CheckedFile(path) as cf:
+        group = cf.member(cf.root, "orbits", "group", "/orbits", required=False)
+        if group is None:
             return {}
-        if not isinstance(f["orbits"], h5py.Group):
-            raise FileFormatError("/orbits", "a dataset", "must be a group holding one group per orbit")
-        return {name: read_orbit(f["orbits"][name], f"/orbits/{name}") for name in f["orbits"]}
+        return {name: read_orbit(cf, cf.member(group, name, "group", f"/orbits/{name}"), f"/orbits/{name}")
+                for name in cf.names(group, "/orbits")}

@@ -51,7 +51,8 @@ import numpy as np
 
 from ..branch import Branch
 from ..checks import check
-from ..errors import InputError, RampStatus
+from ..errors import InputError, RampStatus, SteadyStateStatus
+from ..limits import MAX_RAMP_WINDOWS
 from ..options import RampOptions
 from ..progress import report
 from ..table import Table
@@ -277,7 +278,7 @@ def _reporting(fun, schedule: RampSchedule, progress):
 
 
 def ramp(system, omega_start: float, omega_end: float, *, initial_state=None,
-         options: RampOptions = RampOptions(), progress=None) -> RampResult:
+         options: RampOptions = RampOptions(), should_stop=None, progress=None) -> RampResult:
     """Integrate through a slow linear frequency ramp and record the envelope.
 
     Parameters
@@ -289,6 +290,9 @@ def ramp(system, omega_start: float, omega_end: float, *, initial_state=None,
         State at T = 0 (phase 0).  Default: the steady state at Omega_a
         from rest (``options.settle_*``).
     options : RampOptions
+    should_stop : callable, optional
+        Polled at every integrator step; True ends the ramp with status ``interrupted``,
+        keeping the windows recorded so far.
     progress : callable, optional
         ``progress(Progress)``: the settling start as ``"steady-state"``, then every forcing cycle
         integrated (task ``"ramp"``, cycles of all, Omega reached; :mod:`hbcont.progress`).
@@ -305,7 +309,10 @@ def ramp(system, omega_start: float, omega_end: float, *, initial_state=None,
     start, s0 = None, None
     if initial_state is None:
         start = steady_state(ode, schedule.omega_start, harmonics=1, options=options.settle_options(),
-                             progress=progress)
+                             should_stop=should_stop, progress=progress)
+        if start.status is SteadyStateStatus.INTERRUPTED:
+            return _empty(ode, RampStatus.INTERRUPTED, f"interrupted while settling at Omega = {schedule.omega_start:g}",
+                          direction, schedule, start, options)
         if not start.success:
             return _empty(ode, RampStatus.SETTLE_FAILED, f"{start.message}; {RampStatus.SETTLE_FAILED.advice}",
                           direction, schedule, start, options)
@@ -321,17 +328,20 @@ def ramp(system, omega_start: float, omega_end: float, *, initial_state=None,
     kw = ivp_settings(ode, options.method, options.rtol, options.atol, options.max_step)
     run = integrate(_reporting(ramp_field(ode, schedule), schedule, progress), (0.0, schedule.duration), s0, kw,
                     kinks=ode.kinks if options.split_at_kinks else None, t_eval=grid,
-                    max_segments=max(_MIN_SEGMENTS, _CROSSINGS_PER_CYCLE * (W + 1)))
+                    max_segments=max(_MIN_SEGMENTS, _CROSSINGS_PER_CYCLE * (W + 1)), should_stop=should_stop)
     if run.success:
         status = RampStatus.COMPLETED
         done = W
     else:
-        status = RampStatus.INTEGRATION_FAILED
+        status = RampStatus.INTERRUPTED if run.stopped else RampStatus.INTEGRATION_FAILED
         done = 0 if run.samples is None else run.samples.shape[1] // Nw
     env = _envelope(ode, run.samples, done, schedule, options)
     if run.success:
         msg = (f"ramp {direction} from Omega = {schedule.omega_start:g} to {schedule.omega_end:g} at rate "
                f"{options.rate:g}: {W} windows, {len(env['jumps'])} jump(s)")
+    elif run.stopped:
+        msg = (f"ramp {direction} interrupted at T = {run.t:.6g} (Omega = {schedule.omega(run.t):.6g}) after {done} "
+               f"of {W} windows")
     else:
         msg = (f"the ramp integration failed at T = {run.t:.6g} (Omega = {schedule.omega(run.t):.6g}) after "
                f"{done} of {W} windows: {run.message}; {status.advice}")
@@ -368,6 +378,10 @@ def _validate(omega_start, omega_end, options) -> RampSchedule:
     if omega_start == omega_end:
         raise InputError("omega_end", omega_end, f"use a frequency different from omega_start = {omega_start}")
     schedule = RampSchedule(float(omega_start), float(omega_end), float(options.rate))
+    cycles = schedule.phase(schedule.duration) / (2.0 * np.pi)
+    check("rate", options.rate, cycles <= MAX_RAMP_WINDOWS,
+          f"the ramp from {omega_start} to {omega_end} at this rate spans {cycles:.3g} forcing cycles; at most "
+          f"{MAX_RAMP_WINDOWS} (raise the rate or narrow the range)")
     check("omega_end", omega_end, schedule.windows >= 3,
            f"the ramp from {omega_start} at rate {options.rate} spans fewer than 3 forcing cycles; "
            "lower the rate or widen the range")
