@@ -158,6 +158,44 @@ def corrected(ctx: OrbitContext, system, coefficients, omega: float):
     return res.x if res.converged else None
 
 
+def minimal_period(ctx: OrbitContext, state, omega: float, order: int, integrator):
+    """The true period of a time-domain orbit that repeats after ``order`` forcing periods, and its HB solution.
+
+    The divisors d of ``order`` are tried from the smallest: the orbit through ``state`` is
+    sampled over d periods (:func:`sampled_orbit`) and corrected by Newton onto the period-d
+    harmonic balance (:func:`corrected`); the first d whose solution lies within
+    ``LandingOptions.period_rtol`` of the sample (relative to its largest coefficient) is the
+    period.
+
+    Parameters
+    ----------
+    ctx : OrbitContext
+    state : array
+        A period-end state on the orbit.
+    omega : float
+    order : int
+        The repetition the time domain found (m >= 1).
+    integrator : SteadyStateOptions
+        Settings of the sampling integration.
+
+    Returns
+    -------
+    (d, x) or (order, None)
+        The period and the solution of ``ctx.period_system(d)``; ``(order, None)`` when no divisor's
+        harmonic balance reproduces the orbit.
+    """
+    for d in [k for k in range(1, order + 1) if order % k == 0]:
+        got = sampled_orbit(ctx, state, omega, d, integrator.samples, integrator)
+        if got is None:
+            return order, None
+        system = ctx.period_system(d)
+        x = corrected(ctx, system, got[0], omega)
+        if x is not None and np.max(np.abs(system.coefficients(x) - got[0])) \
+                <= ctx.options.period_rtol * np.max(np.abs(got[0])):
+            return d, x
+    return order, None
+
+
 def on_branch(ctx: OrbitContext, branches, system, x, omega: float, period: int) -> tuple:
     """Which traced branch of this period holds the orbit ``x`` at ``omega`` (up to a time shift).
 
@@ -224,4 +262,4 @@ def trace_through(ctx: OrbitContext, period: int, x, omega: float, name: str, se
     return b
 
 
-__all__ = ["OrbitContext", "sampled_orbit", "corrected", "on_branch", "trace_through"]
+__all__ = ["OrbitContext", "sampled_orbit", "corrected", "minimal_period", "on_branch", "trace_through"]

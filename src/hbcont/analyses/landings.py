@@ -29,7 +29,7 @@ from ..problem import build_model, build_system
 from ..table import Table
 from ..timedomain import SteadyStateStatus, state_from_hb, steady_state
 from ._common import check_option_types, continuation_options
-from ._orbits import OrbitContext, corrected, on_branch, sampled_orbit, trace_through
+from ._orbits import OrbitContext, minimal_period, on_branch, sampled_orbit, trace_through
 from .trace import trace
 
 
@@ -166,10 +166,9 @@ def land(ctx: OrbitContext, branch: Branch, row: dict, traced: list, seed=True) 
     if period == 0:
         out.update(_observables(r.observables), period=0, kind=_aperiodic_kind(ctx, r, omega, settings))
         return out
+    period, x = minimal_period(ctx, r.state, omega, period, settings)
     out.update(period=period, kind="period-1" if period == 1 else "period-n")
-    got = sampled_orbit(ctx, r.state, omega, period, settings.samples, settings)
     system = ctx.period_system(period)
-    x = None if got is None else corrected(ctx, system, got[0], omega)
     if x is None:                                # keep what the time domain says
         out.update(_observables(r.observables))
         return out

@@ -21,7 +21,7 @@ from ..limits import MAX_PERIOD
 from ..options import ContinuationOptions, LandingOptions, SeedOptions, StabilityOptions
 from ..timedomain import SteadyStateStatus, state_from_hb, steady_state
 from ._common import check_option_types
-from ._orbits import corrected, on_branch, sampled_orbit, trace_through
+from ._orbits import corrected, minimal_period, on_branch, trace_through
 from .landings import _context, _settings, landings
 from .switch import switch
 from .trace import trace
@@ -149,11 +149,10 @@ def _start_scan(ctx, primary, n: int, seeds: SeedOptions, found: list):
             if start is None:
                 continue
             r = steady_state(ctx.model, float(omega), harmonics=ctx.harmonics, initial_state=start, options=settings)
-            if r.status is not SteadyStateStatus.SUBHARMONIC or r.order != n:
+            if r.status is not SteadyStateStatus.SUBHARMONIC or r.order % n:
                 continue
-            got = sampled_orbit(ctx, r.state, float(omega), n, settings.samples, settings)
-            x = None if got is None else corrected(ctx, ctx.period_system(n), got[0], float(omega))
-            if x is None:
+            period, x = minimal_period(ctx, r.state, float(omega), r.order, settings)
+            if period != n or x is None:
                 continue
             note = f"start scan at Omega = {omega:.6g} from {scale:g} x the period-1 orbit's state"
             if _known(ctx, found, n, ctx.period_system(n).coefficients(x), float(omega), note):

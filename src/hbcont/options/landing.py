@@ -36,6 +36,12 @@ class LandingOptions(_Options):
     match_rtol : float
         A landed orbit lies on a traced branch when its coefficients are within this of the
         branch's at that Omega, relative to their largest (default 1e-4).
+    period_rtol : float
+        A time-domain orbit that repeats after m periods has the period d (the smallest divisor of m)
+        whose harmonic balance, started from the orbit sampled over d periods, converges to within
+        this of the sample, relative to its largest coefficient (default 1e-2: far below the
+        distance between different orbits, above the truncation error).  With a loose ``tol`` a
+        slowly decaying transient can make m a multiple of the true period.
     window_periods : int
         Periods sampled after ``max_periods`` to tell a quasi-periodic response (default 64) ...
     window_samples : int
@@ -56,6 +62,7 @@ class LandingOptions(_Options):
     atol: float = 1e-11
     max_order: int = MAX_PERIOD
     match_rtol: float = 1e-4
+    period_rtol: float = 1e-2
     window_periods: int = 64
     window_samples: int = 128
     line_fraction: float = 0.99
@@ -66,7 +73,7 @@ class LandingOptions(_Options):
         check("landing.kinds", self.kinds, bool(kinds) and all(k in LANDING_KINDS for k in kinds),
               f"use some of {list(LANDING_KINDS)}")
         object.__setattr__(self, "kinds", kinds)
-        for name in ("offset", "kick", "tol", "rtol", "atol", "match_rtol", "line_fraction"):
+        for name in ("offset", "kick", "tol", "rtol", "atol", "match_rtol", "period_rtol", "line_fraction"):
             positive(f"landing.{name}", getattr(self, name))
         check("landing.offset", self.offset, self.offset < 0.5, "use a relative offset below 0.5")
         check("landing.line_fraction", self.line_fraction, self.line_fraction <= 1.0, "use a fraction <= 1")
