@@ -181,6 +181,17 @@ def spectrum_peaks(freq, spec, count: int = 6) -> list:
     """The ``count`` largest local maxima of a spectrum as ``(frequency, amplitude)``, by frequency.
 
     A local maximum is an interior sample above its left neighbour and not below its right one.
+
+    Parameters
+    ----------
+    freq, spec : (n,) array_like
+        Frequencies and amplitudes.
+    count : int
+        How many maxima (default 6).
+
+    Returns
+    -------
+    list of (float, float)
     """
     freq = np.asarray(freq, dtype=float)
     spec = np.asarray(spec, dtype=float)
