@@ -76,7 +76,10 @@ def locate_fold(system, left, right, options) -> FoldPoint:
     system, more than ``fold_max_iter`` iterations, or an update beyond
     ``fold_wander`` times the bracket), the fold is located by regula falsi on
     d lam / ds along the chord instead; that returns status ``"bracketed"``
-    with the bracket width as its precision if it does not converge either.
+    with the bracket width as its precision if it does not converge either.  So does a
+    converged fold whose chord parameter between the two points lies outside
+    ``[-fold_step_margin, 1 + fold_step_margin]`` (another fold: next to a grazing point the
+    finite differences of the Jacobian are meaningless).
 
     Parameters
     ----------
@@ -136,11 +139,25 @@ def locate_fold(system, left, right, options) -> FoldPoint:
         if np.linalg.norm(d) > options.fold_wander * span:
             break  # wandered off the bracket
         if dlam <= options.fold_tol * max(1.0, abs(lam)) and np.linalg.norm(d[:n]) <= options.fold_xtol * scale:
+            if not _inside_step(x, lam, left, right, options):
+                break      # converged to another fold (e.g. across a grazing point): the chord method
             nv = v / np.linalg.norm(v)
             if np.dot(nv, tx) < 0:
                 nv = -nv
             return FoldPoint(x, float(lam), nv, float(dlam), "located", evals)
     return _locate_by_chord(system, left, right, options, evals)
+
+
+def _inside_step(x, lam, left, right, options) -> bool:
+    """Is the point's parameter along the chord from ``left`` to ``right`` within [-margin, 1 + margin]
+    (``fold_step_margin``), measured in the continuation's scaled metric at ``left``?"""
+    sigma = max(float(np.linalg.norm(left[0])), options.x_floor) if options.scaling == "relative" else 1.0
+    w = np.full(np.size(x) + 1, 1.0 / sigma ** 2)
+    w[-1] = 1.0 / options.lam_scale ** 2
+    ya = np.append(left[0], left[1])
+    d = np.append(right[0], right[1]) - ya
+    tau = float(np.dot(w * (np.append(x, lam) - ya), d)) / max(float(np.dot(w * d, d)), TINY)
+    return -options.fold_step_margin <= tau <= 1.0 + options.fold_step_margin
 
 
 def correct_on_chord(system, ya, d, s: float, *, tol: float, x_floor: float, max_iter: int):

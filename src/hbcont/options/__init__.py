@@ -11,6 +11,7 @@ module             options
 =================  =====================================================
 ``continuation``   :class:`NewtonOptions`, :class:`SweepOptions`, :class:`ContinuationOptions`, :class:`PieceOptions`,
                    :class:`FoldCurveOptions`, :class:`SwitchOptions`
+``grazing``        :class:`GrazingOptions` (``ContinuationOptions.grazing``)
 ``hb``             :class:`HBOptions`
 ``stability``      :class:`StabilityOptions`, :class:`ShootingOptions`
 ``timedomain``     :class:`SteadyStateOptions`, :class:`RampOptions`
@@ -20,12 +21,13 @@ module             options
 from .base import IMPLICIT, METHODS, _Options, check_integrator
 from .continuation import (ContinuationOptions, FoldCurveOptions, NewtonOptions, PieceOptions, SweepOptions,
                            SwitchOptions)
+from .grazing import GrazingOptions
 from .hb import QUADRATURES, HBOptions
 from .postprocess import AttractorOptions
 from .stability import FD_SCHEMES, MONODROMY, ShootingOptions, StabilityOptions
 from .timedomain import RampOptions, SteadyStateOptions
 
 __all__ = ["NewtonOptions", "SweepOptions", "ContinuationOptions", "PieceOptions", "FoldCurveOptions", "SwitchOptions",
-           "HBOptions", "StabilityOptions", "ShootingOptions", "SteadyStateOptions", "RampOptions", "AttractorOptions",
+           "GrazingOptions", "HBOptions", "StabilityOptions", "ShootingOptions", "SteadyStateOptions", "RampOptions", "AttractorOptions",
            "QUADRATURES", "MONODROMY", "FD_SCHEMES", "METHODS",
            "IMPLICIT", "check_integrator", "_Options"]

@@ -1,10 +1,12 @@
 """Options of the solvers and of continuation: Newton, naive sweeps, pseudo-arclength continuation, pieces."""
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from ..checks import check, count, flag, positive
+from ..errors import InputError
 from .base import _Options
+from .grazing import GrazingOptions
 
 #: degrees
 RIGHT_ANGLE = 90.0
@@ -175,6 +177,13 @@ class ContinuationOptions(_Options):
     fold_chord_corrector_iter, fold_chord_max_iter : int
         Corrector iterations per trial point (default 30) and regula-falsi iterations
         (default 60) of the chord fallback.
+    fold_step_margin : float
+        A fold found by the augmented Newton iteration is kept only when its chord parameter
+        between the two points lies in [-margin, 1 + margin] (default 0.05); else the chord
+        fallback locates it (next to a grazing point the finite differences of the Jacobian
+        can lead Newton to another fold).
+    grazing : GrazingOptions
+        Continuation through grazing points of laws with exponent < 1 (a dict is converted).
     """
 
     ds0: float = 0.01
@@ -208,12 +217,22 @@ class ContinuationOptions(_Options):
     fold_chord_tol: float = 1e-13
     fold_chord_corrector_iter: int = 30
     fold_chord_max_iter: int = 60
+    fold_step_margin: float = 0.05
+    grazing: GrazingOptions = field(default_factory=GrazingOptions)
 
     def __post_init__(self):
+        if isinstance(self.grazing, dict):
+            try:
+                object.__setattr__(self, "grazing", GrazingOptions(**self.grazing))
+            except TypeError as exc:
+                raise InputError("continuation.grazing", self.grazing, f"use GrazingOptions fields ({exc})") from None
+        check("continuation.grazing", type(self.grazing).__name__, isinstance(self.grazing, GrazingOptions),
+              "pass a hbcont.options.GrazingOptions")
         for name in ("start_max_iter", "end_max_iter", "closed_min_steps", "fold_max_iter",
                      "fold_chord_corrector_iter", "fold_chord_max_iter"):
             count(f"continuation.{name}", getattr(self, name), 1)
-        for name in ("quadratic_factor", "fold_fd_step", "fold_xtol", "fold_wander", "fold_chord_tol"):
+        for name in ("quadratic_factor", "fold_fd_step", "fold_xtol", "fold_wander", "fold_chord_tol",
+                     "fold_step_margin"):
             positive(f"continuation.{name}", getattr(self, name))
         for name in ("ds0", "ds_min", "ds_max", "max_contraction", "max_angle", "xtol", "ftol", "fold_tol",
                      "x_floor", "lam_scale", "x_max"):
