@@ -26,6 +26,7 @@ import numpy as np
 from ..errors import InputError
 from ..options import HBOptions
 from .basis import HarmonicBasis
+from .graded import GradedZeroCrossingQuadrature
 from .zero_crossing import ZeroCrossingQuadrature
 
 
@@ -291,8 +292,10 @@ def make_quadrature(basis: HarmonicBasis, law, options: HBOptions = HBOptions())
     """The quadrature for ``law`` chosen by ``options.quadrature``.
 
     ``"auto"``: exact for linear laws (degree 1), the minimal uniform AFT for other
-    polynomial laws, zero-crossing Gauss–Jacobi otherwise; ``"uniform"`` forces the
-    N-point AFT, ``"zero-crossing"`` the piecewise quadrature.
+    polynomial laws, the graded zero-crossing quadrature for laws with an unbounded slope
+    (exponent < 1: accurate next to grazing points, :mod:`hbcont.hb.graded`), zero-crossing
+    Gauss–Jacobi otherwise; ``"uniform"`` forces the N-point AFT, ``"zero-crossing"`` the
+    plain piecewise quadrature, ``"graded"`` the graded one for every non-polynomial law.
 
     Parameters
     ----------
@@ -306,7 +309,7 @@ def make_quadrature(basis: HarmonicBasis, law, options: HBOptions = HBOptions())
 
     Returns
     -------
-    LinearLaw, UniformAFT or ZeroCrossingQuadrature
+    LinearLaw, UniformAFT, ZeroCrossingQuadrature or GradedZeroCrossingQuadrature
         All with the methods of :class:`hbcont._typing.Quadrature`.
 
     Raises
@@ -324,15 +327,18 @@ def make_quadrature(basis: HarmonicBasis, law, options: HBOptions = HBOptions())
     >>> quad = make_quadrature(HarmonicBasis(3), PowerLaw(1.0, 0.5))
     >>> F, _ = quad.evaluate(np.array([0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0]))
     >>> type(quad).__name__, bool(abs(F[1] - power_law_lambda(0.5)) < 1e-12)
-    ('ZeroCrossingQuadrature', True)
+    ('GradedZeroCrossingQuadrature', True)
     """
     method = options.quadrature
-    if method == "auto" and law.degree == 1:
+    adaptive = method in ("auto", "graded")
+    if adaptive and law.degree == 1:
         return LinearLaw(basis, law)
     if method == "uniform":
         return UniformAFT(basis, law, minimal=False)
-    if method == "auto" and law.smooth:
+    if adaptive and law.smooth:
         return UniformAFT(basis, law)
+    if method == "graded" or (method == "auto" and not law.bounded_slope):
+        return GradedZeroCrossingQuadrature(basis, law, options)
     if method in ("auto", "zero-crossing"):
         return ZeroCrossingQuadrature(basis, law, options)
-    raise InputError("quadrature", method, "use 'auto', 'uniform' or 'zero-crossing'")
+    raise InputError("quadrature", method, "use 'auto', 'uniform', 'zero-crossing' or 'graded'")

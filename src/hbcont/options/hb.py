@@ -7,7 +7,7 @@ from ..checks import check, count, positive
 from .base import _Options
 
 #: the quadratures of :func:`hbcont.hb.aft.make_quadrature`
-QUADRATURES = ("auto", "uniform", "zero-crossing")
+QUADRATURES = ("auto", "uniform", "zero-crossing", "graded")
 
 
 @dataclass(frozen=True)
@@ -21,10 +21,14 @@ class HBOptions(_Options):
         crossings; 0 (default) takes ``max(min_time_samples, samples_per_coefficient (2H+1))``.
     min_time_samples, samples_per_coefficient : int
         See ``time_samples`` (defaults 64 and 8).
-    quadrature : {"auto", "uniform", "zero-crossing"}
+    quadrature : {"auto", "uniform", "zero-crossing", "graded"}
         How force laws are integrated (:func:`hbcont.hb.aft.make_quadrature`): "auto"
         (default) is exact for linear laws, the minimal uniform grid for polynomial
-        laws, the zero-crossing Gauss–Jacobi quadrature otherwise.
+        laws, the graded zero-crossing quadrature for laws with an unbounded slope
+        (exponent < 1, :mod:`hbcont.hb.graded`), the zero-crossing Gauss–Jacobi
+        quadrature otherwise; "graded" uses the graded quadrature for every non-polynomial
+        law; "zero-crossing" uses the plain Gauss–Jacobi rule for every non-linear law (not
+        accurate next to a grazing point, kept for comparisons).
     nodes : int
         Gauss–Jacobi nodes per interval between zero crossings; 0 (default) takes
         ``max(min_nodes, nodes_per_harmonic H)``.
@@ -51,6 +55,44 @@ class HBOptions(_Options):
         Grid of the peak search max |u(theta)| per harmonic (default 64; refined by Newton).
     peak_newton : int
         Newton steps refining the peak (default 4).
+    graded_estimate_tol : float
+        Graded quadrature (:mod:`hbcont.hb.graded`): an interval between zero crossings keeps
+        the plain n-point Gauss–Jacobi rule when the embedded n/2-point rule agrees with it
+        to this, relative to the largest force coefficient (default 1e-7: with spectral
+        convergence the n-point error is then ~1e-14) and no geometric trigger fires ...
+    graded_estimate_tol2 : float
+        ... a 2n-point rule when the estimate is below this, the interval has no narrow feature
+        and the 2n-point rule is resolved (default 1e-4); graded panels otherwise.
+    graded_target : float
+        The 2n-point rule is resolved when its difference d to the n-point rule satisfies
+        d^2 / estimate < graded_target (default 1e-15: the next error for a convergence rate that
+        does not slow down with n).
+    graded_trigger : float
+        A complex zero a + ib of u (or a valley of |u| of scale l) inside an interval of length L
+        is a narrow feature when b (or l) < graded_trigger L (default 0.25) ...
+    graded_trigger_zero : float
+        ... and a zero crossing whose nearest other zero (real, complex or of the local cubic
+        Taylor model) lies within graded_trigger_zero L (default 0.05).
+    graded_ratio : float
+        Geometric grading factor of the panels towards a near-singular point (default 4).
+    graded_panel_nodes : int
+        Gauss nodes per graded panel (default 16).
+    graded_strip : float
+        Complex zeros with 0 < Im theta < graded_strip are considered (default 1.6).
+    graded_min_scale : float
+        Smallest resolved scale in theta (default 1e-12; the floor at an exact tangency).
+    graded_triple_scale : float
+        A root of the local cubic Taylor polynomial at a zero crossing counts (a zero where an
+        extremum pair is being born) when it lies within graded_triple_scale / H (default 0.5).
+    graded_grid_scale : float
+        One-signed signals keep the trapezoidal rule on the grid when every valley of |u| has a
+        scale above graded_grid_scale / N (default 40: the rule's error is then ~e^-40).
+    graded_coefficient_floor : float
+        Polynomial coefficients below this fraction of the largest are dropped before the
+        complex zeros are computed (default 1e-14).
+    graded_same_zero : float
+        A complex zero closer than this to the real axis and to a real zero crossing is that
+        crossing (default 1e-6).
     """
 
     time_samples: int = 0
@@ -69,16 +111,33 @@ class HBOptions(_Options):
     scan_decades: float = 9.0
     peak_samples_per_harmonic: int = 64
     peak_newton: int = 4
+    graded_estimate_tol: float = 1e-7
+    graded_estimate_tol2: float = 1e-4
+    graded_target: float = 1e-15
+    graded_trigger: float = 0.25
+    graded_trigger_zero: float = 0.05
+    graded_ratio: float = 4.0
+    graded_panel_nodes: int = 16
+    graded_strip: float = 1.6
+    graded_min_scale: float = 1e-12
+    graded_triple_scale: float = 0.5
+    graded_grid_scale: float = 40.0
+    graded_coefficient_floor: float = 1e-14
+    graded_same_zero: float = 1e-6
 
     def __post_init__(self):
         count("hb.time_samples", self.time_samples, 0)
         count("hb.nodes", self.nodes, 0)
         for name in ("min_time_samples", "samples_per_coefficient", "min_nodes", "nodes_per_harmonic",
                      "zero_iterations", "grazing_samples", "scan_per_decade", "peak_samples_per_harmonic",
-                     "peak_newton"):
+                     "peak_newton", "graded_panel_nodes"):
             count(f"hb.{name}", getattr(self, name), 1)
-        for name in ("zero_step", "slope_floor", "grazing_threshold", "scan_decades"):
+        for name in ("zero_step", "slope_floor", "grazing_threshold", "scan_decades", "graded_estimate_tol",
+                     "graded_estimate_tol2", "graded_target", "graded_trigger", "graded_trigger_zero", "graded_strip",
+                     "graded_min_scale", "graded_triple_scale", "graded_grid_scale",
+                     "graded_coefficient_floor", "graded_same_zero"):
             positive(f"hb.{name}", getattr(self, name))
+        check("hb.graded_ratio", self.graded_ratio, self.graded_ratio > 1.0, "use a grading factor > 1")
         check("hb.quadrature", self.quadrature, self.quadrature in QUADRATURES, f"use one of {list(QUADRATURES)}")
 
     def samples(self, H: int) -> int:
