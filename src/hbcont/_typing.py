@@ -55,6 +55,9 @@ class StartingResidual(Residual, Protocol):
     def stall_note(self, x: Array, lam: float) -> str:
         """Why a continuation may have stalled at (x, lam), as a sentence fragment, or ""."""
 
+    def grazing_monitors(self) -> list:
+        """One :class:`GrazingMonitor` per force law with an unbounded slope (empty when there is none)."""
+
 
 @runtime_checkable
 class HarmonicBalance(Protocol):
@@ -101,6 +104,28 @@ class HarmonicBalance(Protocol):
 
     def grazing(self, x: Array, Omega: float) -> list:
         """One description per law with an unbounded slope whose signal grazes zero at x (else empty)."""
+
+    def grazing_monitors(self) -> list:
+        """One :class:`GrazingMonitor` per law with an unbounded slope (empty for smooth models)."""
+
+
+@runtime_checkable
+class GrazingMonitor(Protocol):
+    """The grazing geometry of one non-smooth law along a branch (:class:`hbcont.hb.grazing.LawMonitor`).
+
+    What :mod:`hbcont.continuation.grazing` needs to cross and locate grazing points.
+    """
+
+    name: str
+
+    def count(self, x: Array, lam: float) -> int:
+        """Number of zero crossings of the law's signal (changes by two at a grazing point)."""
+
+    def margin(self, x: Array, lam: float, near: float | None = None) -> tuple:
+        """``(s, theta)``: signed margin of the extremum closest to zero (or nearest the phase ``near``)."""
+
+    def pair_phase(self, x: Array, lam: float) -> float:
+        """Phase of the shortest interval between zero crossings (where a newborn pair sits)."""
 
 
 @runtime_checkable
@@ -166,5 +191,5 @@ class Quadrature(Protocol):
         ...
 
 
-__all__ = ["Array", "ComplexArray", "Residual", "StartingResidual", "HarmonicBalance", "System", "ForceLaw",
-           "Quadrature"]
+__all__ = ["Array", "ComplexArray", "Residual", "StartingResidual", "HarmonicBalance", "GrazingMonitor", "System",
+           "ForceLaw", "Quadrature"]

@@ -240,8 +240,18 @@ class System:
         """
         return self.res.grazing(x, lam)
 
+    def grazing_monitors(self) -> list:
+        """The grazing monitors of the residual's laws with an unbounded slope (:mod:`hbcont.hb.grazing`).
+
+        Returns
+        -------
+        list of LawMonitor
+            Empty when every law has a bounded slope (and for the paper's closed form).
+        """
+        return self.res.grazing_monitors()
+
     def stall_note(self, x, lam) -> str:
-        """Why a step size collapsed at (x, lam), when the residual knows.
+        """Why a step size collapsed at (x, lam), when the residual knows: one short sentence per cause.
 
         Parameters
         ----------
@@ -253,15 +263,13 @@ class System:
         Returns
         -------
         str
-            A sentence fragment naming a law with exponent below 1 grazing zero there
-            (Newton cannot cross such a point), or "".
+            E.g. ``"the isolator spring (q = 0.5) grazes zero there (margin 9.2e-09): near a grazing point
+            the corrector converges only linearly; raise ContinuationOptions.grazing.max_iter or
+            .contraction, or lower ds_min"``, or "".
         """
-        found = self.grazing(x, lam)
-        if not found:
-            return ""
-        return (f"at the last point (Omega = {lam:.10g}) {'; '.join(found)}: a force law with exponent below 1 is "
-                f"not differentiable where a zero pair is born, so Newton cannot cross this grazing point (a "
-                f"property of the model, not of the step size; `trace` goes on from the other end of the window).")
+        return ". ".join(f"{note} there: near a grazing point the corrector converges only linearly; raise "
+                         f"ContinuationOptions.grazing.max_iter or .contraction, or lower ds_min"
+                         for note in self.grazing(x, lam))
 
     # ------------------------------------------------------------ what a branch stores
     def observables_batch(self, lams, X) -> dict:

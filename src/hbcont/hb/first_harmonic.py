@@ -1,18 +1,16 @@
 """The paper's first-harmonic balance in closed form (eqs. 14–40), misprints corrected.
 
-With ``Delta = Delta1 cos(Omega T + phi)`` the first harmonic of the isolator
-force (eqs. 16–18) is
+With ``Delta = Delta1 cos(Omega T + phi)`` the first harmonic of the isolator force (eqs. 16–18) is
 
     R1 = lambda_q Delta1^q,   R2 = -2 eta Omega^p lambda_p Delta1^p,
     lambda_e = (2 / sqrt(pi)) Gamma(e/2 + 1) / Gamma(e/2 + 3/2),
 
-the same expression for both exponents (the paper prints ``(p/2 + 1)``
-instead of ``Gamma(p/2 + 1)`` in lambda_p, which would not give lambda_p = 1
-at p = 1).  Eliminating the modal coordinates (eqs. 21–26) leaves the 2x2
-system ``f(Delta1, Omega) X = F(Omega)`` in ``X = (Delta1 cos phi, Delta1 sin phi)``.
-:class:`PaperFirstHarmonic` implements it literally with the paper's 2x2
-matrices A_n, B_n, G, I1, I2, so that it is an independent cross-check of the
-general harmonic-balance residual; its Newton matrix is eq. (33).
+the same expression for both exponents (the paper prints ``(p/2 + 1)`` instead of
+``Gamma(p/2 + 1)`` in lambda_p, which would not give lambda_p = 1 at p = 1).  Eliminating the
+modal coordinates (eqs. 21–26) leaves the 2x2 system ``f(Delta1, Omega) X = F(Omega)`` in
+``X = (Delta1 cos phi, Delta1 sin phi)``.  :class:`PaperFirstHarmonic` implements it literally
+with the paper's 2x2 matrices A_n, B_n, G, I1, I2, so that it is an independent cross-check of
+the general harmonic-balance residual; its Newton matrix is eq. (33).
 """
 from __future__ import annotations
 
@@ -27,11 +25,10 @@ from .ship_variational import ShipVariational
 class PaperFirstHarmonic:
     """Residual ``R(X, Omega) = f(Delta1, Omega) X - F(Omega)`` of eq. (25).
 
-    Unknowns ``X = (X1, X2) = (Delta1 cos phi, Delta1 sin phi)`` (eq. 23f); in
-    hbcont's real harmonic coefficients (``Delta = a1 cos + b1 sin``) this is
-    ``a1 = X1, b1 = -X2``.  Implements :class:`hbcont._typing.HarmonicBalance`
-    with the paper's 2x2 matrices, so that it is an independent cross-check of
-    :class:`~hbcont.hb.ship_residual.ShipHarmonicBalance` at H = 1.
+    Unknowns ``X = (X1, X2) = (Delta1 cos phi, Delta1 sin phi)`` (eq. 23f); in hbcont's real
+    harmonic coefficients (``Delta = a1 cos + b1 sin``) this is ``a1 = X1, b1 = -X2``.  Implements
+    :class:`hbcont._typing.HarmonicBalance` with the paper's 2x2 matrices, so that it is an
+    independent cross-check of :class:`~hbcont.hb.ship_residual.ShipHarmonicBalance` at H = 1.
 
     Parameters
     ----------
@@ -372,13 +369,16 @@ class PaperFirstHarmonic:
 
         Parameters
         ----------
-        X : (2,) array
-        Omega : float
+        X, Omega : (2,) array and float
 
         Returns
         -------
         list (always empty)
         """
+        return []
+
+    def grazing_monitors(self):
+        """No grazing monitors (an empty list): the closed form has no grazing points."""
         return []
 
     def absorbed_power(self, X, Omega):

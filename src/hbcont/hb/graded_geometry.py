@@ -316,6 +316,9 @@ def valleys(q, sig: Signal, cells, min_scale: float):
 def extrema(q, sig: Signal):
     """All local extrema of u: phases and signed margins ``s = u_e sign(u''_e) / max|u|``.
 
+    From sign changes of u' on the grid, and one more in every interval between zero crossings
+    where the grid saw none (two extrema inside one cell, next to a near-triple zero).
+
     Parameters
     ----------
     q : ZeroCrossingQuadrature
@@ -330,11 +333,18 @@ def extrema(q, sig: Signal):
     top = float(np.max(np.abs(sig.u))) or 1.0
     vp = sig.v > 0
     cells = np.flatnonzero(vp != vp[q._next])
-    if not cells.size:
-        out = (np.zeros(0), np.zeros(0))
-    else:
-        te, ue, uppe = _refined_extrema(q, sig, cells)
-        out = (np.mod(te, TWO_PI), ue * np.sign(uppe) / top)
+    te, ue, uppe = _refined_extrema(q, sig, cells) if cells.size else (np.zeros(0),) * 3
+    te = np.mod(te, TWO_PI)
+    t = sig.zeros if sig.zeros is not None else np.zeros(0)
+    if t.size >= 2:     # every zero interval holds an extremum: the grid misses two inside one cell
+        ends = np.append(t[1:], t[0] + TWO_PI)
+        bare = ~np.any(np.mod(te[None, :] - t[:, None], TWO_PI) < (ends - t)[:, None], axis=1)
+        if bare.any():
+            a, c = t[bare], ends[bare]
+            th = q._refine(sig.dx, sig.ddx, a, c, evaluate_at(sig, a)[:, 1] > 0, 0.5 * (a + c))
+            val = evaluate_at(sig, th, 3)
+            te, ue, uppe = (np.append(te, np.mod(th, TWO_PI)), np.append(ue, val[:, 0]), np.append(uppe, val[:, 2]))
+    out = (te, ue * np.sign(uppe) / top)
     sig.cache["extrema"] = out
     return out
 

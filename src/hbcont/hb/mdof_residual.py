@@ -24,7 +24,7 @@ from .aft import make_quadrature
 from .basis import HarmonicBasis, check_period
 from .mdof_linear import CondensedReceptance, apply_harmonic
 from .mdof_starts import amplitude_scan_starts
-from .grazing import grazing_notes
+from .grazing import element_monitors, grazing_notes
 from .mdof_variational import MDOFVariational
 
 
@@ -87,6 +87,7 @@ class MDOFHarmonicBalance:
         self._I = np.eye(self.n_unknowns)
         self.linear = CondensedReceptance(model, b, self.Cd, self.period)
         self._variational = MDOFVariational(self)
+        self._monitors = element_monitors(b, self.elements, self.nb, self.period)
         self.nfev = 0
 
     def receptance(self, w):
@@ -300,30 +301,22 @@ class MDOFHarmonicBalance:
         return self._variational.systems(xs, Omegas, m_max)
 
     def grazing(self, x, Omega) -> list:
-        """Descriptions of the elements with an unbounded slope (exponent < 1) whose signal grazes zero at x.
-
-        The margin is :func:`~hbcont.hb.signals.grazing_margin`, compared with ``options.grazing_threshold``.
+        """Notes on the element laws with exponent < 1 grazing zero at x (:func:`~hbcont.hb.grazing.grazing_notes`).
 
         Parameters
         ----------
         x : (m (2H+1),) array
-            Real coefficients ``[a0, a1, b1, ..., aH, bH]`` of each element coordinate, coordinate after coordinate.
         Omega : float
-            Forcing frequency Omega [rad per unit of the model's time].
 
         Returns
         -------
         list of str
-            One sentence fragment per grazing element; empty when none grazes.
         """
-        xs = np.asarray(x, dtype=float).reshape(self.m, self.nb)
-        laws = []
-        for j, (disp, vel) in enumerate(self.elements):
-            velocity = Omega / self.period * (self.basis.D @ xs[j])
-            for kind, quads, signal in (("displacement", disp, xs[j]), ("velocity", vel, velocity)):
-                laws += [(f"the power law (exponent {q.law.exponent:g}) on element coordinate {j} ({kind})",
-                          q.finite_slope, signal) for q in quads]
-        return grazing_notes(self.basis, self.options, laws)
+        return grazing_notes(self._monitors, x, Omega, self.options)
+
+    def grazing_monitors(self):
+        """The :class:`~hbcont.hb.grazing.LawMonitor` of every element law with exponent < 1 (a list)."""
+        return list(self._monitors)
 
     # ------------------------------------------------------------ results
     def to_harmonics(self, x, Omega):

@@ -26,8 +26,8 @@ from ..models.ship import ShipModel
 from ..options import HBOptions
 from .aft import make_quadrature
 from .basis import HarmonicBasis
-from .grazing import grazing_notes
 from .basis import check_period
+from .grazing import grazing_notes, ship_monitors
 from .first_harmonic import PaperFirstHarmonic
 from .ship_variational import ShipVariational
 
@@ -86,6 +86,7 @@ class ShipHarmonicBalance:
         self.spring = make_quadrature(b, PowerLaw(1.0, model.q), options)
         self.damper = make_quadrature(b, PowerLaw(2.0 * model.eta, model.p), options)
         self._variational = ShipVariational(model, b, self.spring, self.damper, self.period)
+        self._monitors = ship_monitors(model, b, self.spring, self.damper, self.period)
         self._kk = b.k.astype(float) / self.period          # frequency / Omega per coefficient
         self._kh = np.arange(b.H + 1, dtype=float) / self.period
         self._gW2 = model.gamma * model.Wc ** 2
@@ -312,27 +313,22 @@ class ShipHarmonicBalance:
         return [self.variational_system(x, w, m_max, mode_cutoff) for x, w in zip(xs, Omegas)]
 
     def grazing(self, x, Omega) -> list:
-        """Descriptions of the non-smooth isolator laws (exponent < 1) whose signal grazes zero at x.
-
-        A signal grazes when its smallest |local extremum| is below
-        ``options.grazing_threshold`` of its maximum (:func:`~hbcont.hb.signals.grazing_margin`).
+        """Notes on the isolator laws with exponent < 1 grazing zero at x (:func:`~hbcont.hb.grazing.grazing_notes`).
 
         Parameters
         ----------
         x : (2H+1,) array
-            Real coefficients ``[a0, a1, b1, ..., aH, bH]`` of the relative displacement Delta / a.
         Omega : float
-            Nondimensional encounter frequency omega_e / Omega0.
 
         Returns
         -------
         list of str
-            One sentence fragment per law (spring on Delta, damper on Delta'); empty when none grazes.
         """
-        m, v = self.model, Omega / self.period * (self.basis.D @ x)
-        return grazing_notes(self.basis, self.options, (
-            (f"the isolator spring (q = {m.q:g}): its relative displacement", m.q >= 1.0, x),
-            (f"the isolator damper (p = {m.p:g}): its relative velocity", m.p >= 1.0, v)))
+        return grazing_notes(self._monitors, x, Omega, self.options)
+
+    def grazing_monitors(self):
+        """The :class:`~hbcont.hb.grazing.LawMonitor` of the spring (q < 1) and the damper (p < 1) (a list)."""
+        return list(self._monitors)
 
     # ------------------------------------------------------------ results
     def to_harmonics(self, x, Omega):
