@@ -80,7 +80,7 @@ def resume(branch: Branch, *, options: ContinuationOptions | None = None, raise_
     counters = branch.attrs.get("counters", {})
     result = continue_branch(system, x[1], float(lam[1]), lam_end, options=opts, should_stop=should_stop,
                              window=(a["omega_min"], a["omega_max"]), tangent_hint=hint,
-                             ds0=counters.get("last_ds"), lam_name="Omega")
+                             ds0=counters.get("last_ds"), lam_name="Omega", monitors=system.grazing_monitors())
     want_stability = bool(branch.attrs.get("stability", branch.stable is not None))
     new = continuation_branch(system, cfg, result, name=branch.name, direction=direction, opts=opts, stability=False)
     merged = branch.without_stability().concatenate(new)

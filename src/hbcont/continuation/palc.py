@@ -27,6 +27,7 @@ from ..errors import Termination
 from ..options import ContinuationOptions, NewtonOptions
 from ..solvers.newton import newton
 from .folds import FoldPoint, locate_fold
+from .grazing import GrazingStepper, step_inserts
 from .stepper import PALCStepper, StepFailure
 
 
@@ -45,6 +46,8 @@ class ContinuationResult:
         (a fold stores its null vector with dlam = 0).
     folds : list of (int, FoldPoint)
         Index into the point list and the located fold.
+    grazing : list of GrazingEvent
+        The grazing points crossed (with ``monitors``; :mod:`hbcont.continuation.grazing`).
     termination : Termination
     message : str
         What happened and, on failure, what to change.
@@ -60,6 +63,7 @@ class ContinuationResult:
     termination: Termination = Termination.REACHED_END
     message: str = ""
     counters: dict = field(default_factory=dict)
+    grazing: list = field(default_factory=list)
 
 
 
@@ -79,6 +83,43 @@ def _insert_fold(system, st, points, window, options):
         lams.append(fold.lam)
         xs.append(fold.x)
         ts.append(np.append(fold.null_vector, 0.0))
+
+
+def _stepper(system, x0, lam0, monitors, lam_name, **kw):
+    """The stepper (with grazing monitors: :class:`GrazingStepper`), or the START_FAILED result."""
+    try:
+        if monitors:
+            return GrazingStepper(system, x0, lam0, monitors=monitors, **kw)
+        return PALCStepper(system, x0, lam0, **kw)
+    except StepFailure as exc:
+        return ContinuationResult(np.zeros(0), np.zeros((0, np.size(x0))), np.zeros((0, np.size(x0) + 1)), [],
+                                  Termination.START_FAILED,
+                                  f"{exc}; {Termination.START_FAILED.advice}".replace("lam =", f"{lam_name} ="), {})
+
+
+def _closes(st, points, options) -> bool:
+    """The branch came back to its start (an isola): close the point list."""
+    lams, xs, ts = points
+    if st.counters["steps"] > options.closed_min_steps and st.norm(np.append(xs[0] - st.x, lams[0] - st.lam)) < st.ds:
+        lams.append(lams[0])
+        xs.append(xs[0])
+        ts.append(ts[0])
+        return True
+    return False
+
+
+def _insert_step_points(system, st, points, window, options, events):
+    """With grazing monitors: the fold and the grazing brackets of the step, inserted in order."""
+    lams, xs, ts, folds = points
+    inserts, found, fold_at_end = step_inserts(system, st, (xs[-1], lams[-1], ts[-1]), window, options)
+    events.extend(found)
+    for x, lam, t, fold in inserts:
+        if fold is not None:
+            folds.append((len(xs), fold))
+        lams.append(lam)
+        xs.append(x)
+        ts.append(t)
+    return fold_at_end
 
 
 def _end_at_edge(system, st, points, window, direction, options, lam_name):
@@ -101,7 +142,8 @@ def _end_at_edge(system, st, points, window, direction, options, lam_name):
 
 def continue_branch(system, x0, lam0: float, lam_end: float, *, options: ContinuationOptions = ContinuationOptions(),
                     should_stop=None, window=None, tangent_hint=None, ds0=None, on_step=None,
-                    lam_name: str = "lam", closed: bool = False, stop_when=None) -> ContinuationResult:
+                    lam_name: str = "lam", closed: bool = False, stop_when=None,
+                    monitors=()) -> ContinuationResult:
     """Follow the branch through ``(x0, lam0)`` until lam leaves the window.
 
     The window is ``[lam0, lam_end]`` (or ``window=(lo, hi)``).  Folds (sign
@@ -143,6 +185,11 @@ def continue_branch(system, x0, lam0: float, lam_end: float, *, options: Continu
         ``stop_when(x, lam) -> str or None``, asked after every accepted point; a message
         ends the run there with ``Termination.EVENT`` (e.g. a switched branch that has
         rejoined the branch it left).
+    monitors : sequence, optional
+        Grazing monitors of the residual's non-smooth laws (``system.grazing_monitors()``;
+        :mod:`hbcont.continuation.grazing`): the corrector runs relaxed next to grazing points,
+        each grazing point crossed is located, its two bracketing points inserted and the event
+        recorded in ``grazing`` (default none: the plain stepper).
 
     Returns
     -------
@@ -172,14 +219,12 @@ def continue_branch(system, x0, lam0: float, lam_end: float, *, options: Continu
     """
     lo, hi = window if window is not None else (min(lam0, lam_end), max(lam0, lam_end))
     direction = 1.0 if lam_end >= lam0 else -1.0
-    try:
-        st = PALCStepper(system, x0, lam0, direction=direction, options=options, tangent_hint=tangent_hint,
-                         ds0=ds0)
-    except StepFailure as exc:
-        return ContinuationResult(np.zeros(0), np.zeros((0, np.size(x0))), np.zeros((0, np.size(x0) + 1)), [],
-                                  Termination.START_FAILED,
-                                  f"{exc}; {Termination.START_FAILED.advice}".replace("lam =", f"{lam_name} ="), {})
-    lams, xs, ts, folds = [st.lam], [st.x], [st.t], []
+    monitors = list(monitors)
+    st = _stepper(system, x0, lam0, monitors, lam_name, direction=direction, options=options,
+                  tangent_hint=tangent_hint, ds0=ds0)
+    if isinstance(st, ContinuationResult):
+        return st
+    lams, xs, ts, folds, events = [st.lam], [st.x], [st.t], [], []
     term, msg = Termination.MAX_STEPS, ""
     for _ in range(options.max_steps):
         if should_stop is not None and should_stop():
@@ -200,7 +245,10 @@ def continue_branch(system, x0, lam0: float, lam_end: float, *, options: Continu
             msg = (f"|x| = {size:.3g} exceeds x_max = {options.x_max:g} near {lam_name} = {st.lam:.10g}; "
                    f"{term.advice}")
             break
-        if options.detect_folds and np.sign(st.t[-1]) != np.sign(ts[-1][-1]) and st.t[-1] != 0:
+        fold_at_end = None
+        if monitors:
+            fold_at_end = _insert_step_points(system, st, (lams, xs, ts, folds), (lo, hi), options, events)
+        elif options.detect_folds and np.sign(st.t[-1]) != np.sign(ts[-1][-1]) and st.t[-1] != 0:
             _insert_fold(system, st, (lams, xs, ts, folds), (lo, hi), options)
         if st.lam > hi or st.lam < lo:
             term, msg = _end_at_edge(system, st, (lams, xs, ts), (lo, hi), direction, options, lam_name)
@@ -208,15 +256,13 @@ def continue_branch(system, x0, lam0: float, lam_end: float, *, options: Continu
         lams.append(st.lam)
         xs.append(st.x)
         ts.append(st.t)
+        if fold_at_end is not None:
+            folds.append((len(xs) - 1, fold_at_end))
         event = stop_when(st.x, st.lam) if stop_when is not None else None
         if event:
             term, msg = Termination.EVENT, f"{event} at {lam_name} = {st.lam:.10g}"
             break
-        if closed and st.counters["steps"] > options.closed_min_steps \
-                and st.norm(np.append(xs[0] - st.x, lams[0] - st.lam)) < st.ds:
-            lams.append(lams[0])
-            xs.append(xs[0])
-            ts.append(ts[0])
+        if closed and _closes(st, (lams, xs, ts), options):
             term, msg = Termination.REACHED_END, f"closed curve: back at the start, {lam_name} = {lams[0]:.10g}"
             break
     else:
@@ -224,7 +270,7 @@ def continue_branch(system, x0, lam0: float, lam_end: float, *, options: Continu
     counters = dict(st.counters)
     counters["points"] = len(lams)
     counters["last_ds"] = st.ds
-    return ContinuationResult(np.array(lams), np.array(xs), np.array(ts), folds, term, msg, counters)
+    return ContinuationResult(np.array(lams), np.array(xs), np.array(ts), folds, term, msg, counters, events)
 
 
 __all__ = ["PALCStepper", "continue_branch", "ContinuationResult", "StepFailure", "FoldPoint"]

@@ -26,11 +26,12 @@ TINY = np.finfo(float).tiny
 def continue_explained(system, x0, lam0, lam1, opts: ContinuationOptions, should_stop) -> ContinuationResult:
     """:func:`continue_branch` in Omega; a collapsed step size is explained where the system can
     (``system.stall_note``: e.g. a force law grazing zero)."""
-    result = continue_branch(system, x0, lam0, lam1, options=opts, should_stop=should_stop, lam_name="Omega")
+    result = continue_branch(system, x0, lam0, lam1, options=opts, should_stop=should_stop, lam_name="Omega",
+                             monitors=system.grazing_monitors())
     if result.termination in (Termination.DS_BELOW_MIN, Termination.MAX_STEPS) and len(result.lam):
         note = system.stall_note(result.x[-1], result.lam[-1])
-        if note:
-            result.message += "; " + note
+        if note:        # the specific cause replaces the generic advice
+            result.message = result.message.replace("; " + result.termination.advice, "") + "; " + note
     return result
 
 
@@ -61,7 +62,8 @@ def add_other_pieces(system, first, lam0, lam1, opts, should_stop, options: Piec
     return pieces[0] if len(pieces) == 1 else join_pieces(pieces)
 
 
-def continue_through(system, x0, lam: float, window, opts: ContinuationOptions, should_stop=None) -> list:
+def continue_through(system, x0, lam: float, window, opts: ContinuationOptions, should_stop=None,
+                     monitors=()) -> list:
     """The curve through the solution ``(x0, lam)`` inside ``window = (lo, hi)``, as one or two runs.
 
     From a window end, one run across the whole window (a detached piece comes back to the end
@@ -81,6 +83,8 @@ def continue_through(system, x0, lam: float, window, opts: ContinuationOptions, 
     opts : ContinuationOptions
     should_stop : callable, optional
         Polled at every step.
+    monitors : sequence, optional
+        Grazing monitors (``system.grazing_monitors()``) for laws with exponent < 1.
 
     Returns
     -------
@@ -95,7 +99,7 @@ def continue_through(system, x0, lam: float, window, opts: ContinuationOptions, 
     else:
         runs = [("up", hi, (lam, hi)), ("down", lo, (lo, lam))]
     return [(tag, continue_branch(system, x0, lam, end, options=opts, should_stop=should_stop, window=part,
-                                  lam_name="Omega")) for tag, end, part in runs]
+                                  lam_name="Omega", monitors=monitors)) for tag, end, part in runs]
 
 
 def is_closed(runs) -> bool:
@@ -156,7 +160,7 @@ def add_isolas(system, result, lam0, lam1, opts, should_stop, options: PieceOpti
             if dist[k] < options.on_piece_rtol:  # every solution is (to interpolation accuracy) on a traced piece
                 break
             iso = continue_branch(system, sols[k], lam, hi, options=opts, should_stop=should_stop,
-                                  window=(lo, hi), lam_name="Omega", closed=True)
+                                  window=(lo, hi), lam_name="Omega", closed=True, monitors=system.grazing_monitors())
             if len(iso.lam) < options.min_isola_points:
                 break
             pieces.append(iso)
@@ -175,7 +179,8 @@ def flatten_pieces(pieces) -> list:
         for a, b in zip(starts, ends):
             folds = [(i - a, f) for i, f in p.folds if a <= i < b]
             out.append(ContinuationResult(p.lam[a:b], p.x[a:b], p.tangent[a:b], folds, p.termination, p.message,
-                                          {k: v for k, v in p.counters.items() if k != "piece_starts"}))
+                                          {k: v for k, v in p.counters.items() if k != "piece_starts"},
+                                          p.grazing if a == 0 else []))
     return out
 
 
@@ -213,7 +218,8 @@ def join_pieces(pieces) -> ContinuationResult:
     if not failed and any(p.termination is Termination.REACHED_END for p in pieces):
         term = Termination.REACHED_END
     return ContinuationResult(np.concatenate(lams), np.concatenate(xs), np.concatenate(ts), folds, term,
-                              f"{len(pieces)} pieces; " + "; ".join(msgs), counters)
+                              f"{len(pieces)} pieces; " + "; ".join(msgs), counters,
+                              [e for p in pieces for e in p.grazing])
 
 
 def trace_window(system, lam0, lam1, opts: ContinuationOptions, should_stop, *, pieces: bool = True,
