@@ -8,6 +8,7 @@ from ..config import load_config
 from ..continuation.pieces import trace_window
 from ..errors import Termination
 from ..options import ContinuationOptions, PieceOptions, StabilityOptions
+from ..postprocess.grazing import grazing_arrays, grazing_columns
 from ..problem import build_system
 from ..stability.branch import attach_stability, stability_of_points
 from ._common import check_option_types, check_result, choice, continuation_options
@@ -116,7 +117,9 @@ def continuation_branch(system, cfg, result, *, name, direction, opts, stability
     Returns
     -------
     Branch
-        Of kind ``"continuation"``.
+        Of kind ``"continuation"``; for a system with laws of exponent < 1 also the per-point
+        ``grazing_margin`` and ``grazing`` and the table ``attrs["grazing"]``
+        (:mod:`hbcont.postprocess.grazing`).
     """
     counters = dict(result.counters, points=len(result.lam))
     attrs = {"message": result.message, "config": cfg.text, "direction": direction, "counters": counters,
@@ -150,4 +153,9 @@ def continuation_branch(system, cfg, result, *, name, direction, opts, stability
                              status=np.array([f.status for f in pts], dtype=object))
     if stab is not None:
         attach_stability(branch, stab, bif_rows)
+    monitors = system.grazing_monitors()
+    if monitors:
+        branch.arrays.update(grazing_arrays(monitors, lam, xs, result.grazing, opts.grazing.flag))
+        branch.attrs["grazing"] = grazing_columns(result.grazing, lam, xs)
+        branch.attrs["grazing_laws"] = [m.name for m in monitors]
     return branch
