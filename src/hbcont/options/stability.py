@@ -88,6 +88,16 @@ class StabilityOptions(_Options):
         of its coefficients with h w <= this (default 0.25 rad) ...
     monodromy_min_steps : int
         ... with at least this many steps per (half) period (default 64).
+    nonsmooth_margin : float
+        A point is *non-smooth* for stability when a force law with exponent < 1 has an extremum
+        of its signal within this fraction of its maximum of zero (|signed margin| below it,
+        :mod:`hbcont.hb.grazing`; default 1e-2): the coefficient f'(u) ~ |u|^(e-1) of the
+        variational equations then has a peak its 2H-harmonic series cannot represent (at the
+        grazing point itself it is not integrable).  There the label comes from Hill's method
+        (the harmonic-balance linearisation; the monodromy of the truncated coefficients gives
+        spurious instabilities, docs/stability.md), the point is marked in
+        ``stability_nonsmooth``, and a label change next to it is recorded as a ``"non-smooth"``
+        bifurcation, bracketed, never located.
     """
 
     method: str = "auto"
@@ -106,9 +116,10 @@ class StabilityOptions(_Options):
     hill_chunk: int = 128
     monodromy_phase_step: float = 0.25
     monodromy_min_steps: int = 64
+    nonsmooth_margin: float = 1e-2
 
     def __post_init__(self):
-        for name in ("real_tol", "test_real_tol", "monodromy_phase_step"):
+        for name in ("real_tol", "test_real_tol", "monodromy_phase_step", "nonsmooth_margin"):
             positive(f"stability.{name}", getattr(self, name))
         count("stability.locate_max_iter", self.locate_max_iter, 1)
         count("stability.fold_reach", self.fold_reach, 0)

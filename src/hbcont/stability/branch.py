@@ -9,7 +9,11 @@ crossed the unit circle (:mod:`hbcont.stability.classify`):
   already located to the continuation's fold tolerance);
 * a real multiplier through +1 away from a fold: ``"branch-point"``;
 * a real multiplier through -1: ``"period-doubling"``;
-* a complex pair: ``"neimark-sacker"``.
+* a complex pair: ``"neimark-sacker"``;
+* a change next to a point that is non-smooth for stability (a law with exponent < 1 close
+  to grazing, ``StabilityOptions.nonsmooth_margin``): ``"non-smooth"``, bracketed by the two
+  points and not located (there the labels come from Hill's method and the point is marked in
+  ``stability_nonsmooth``).
 
 Period-doubling, Neimark–Sacker and branch points are located on the chord between the
 two points (:func:`hbcont.stability.locate.locate_on_chord`) and inserted into the
@@ -28,14 +32,20 @@ from .classify import change_kind, n_unstable
 from .locate import locate_on_chord
 from .multipliers import point_multipliers, points_multipliers
 
+#: bifurcation kinds that are points of the branch already (folds) or are only bracketed (non-smooth):
+#: never inserted as new points
+KEPT = ("fold", "non-smooth")
+
 
 @dataclass
 class StabilityResult:
-    """Labels, multipliers (n, k) and the located bifurcations (dicts: index, lam, x, kind, status, precision)."""
+    """Labels, multipliers (n, k), the located bifurcations (dicts: index, lam, x, kind, status, precision)
+    and, for systems with laws of exponent < 1, the points that are non-smooth for stability (else None)."""
 
     stable: np.ndarray
     multipliers: np.ndarray
     bifurcations: list = field(default_factory=list)
+    nonsmooth: np.ndarray | None = None
 
 
 def branch_stability(system, lam, xs, fold_indices=(), options: StabilityOptions = StabilityOptions(),
@@ -77,7 +87,8 @@ def branch_stability(system, lam, xs, fold_indices=(), options: StabilityOptions
         None when ``should_stop()`` became true.
     """
     lam = np.asarray(lam, dtype=float)
-    mus = points_multipliers(system, xs, lam, options, should_stop=should_stop)
+    rough = nonsmooth_points(system, xs, lam, options)
+    mus = _multipliers(system, xs, lam, options, rough, should_stop)
     if mus is None:
         return None
     k = max((m.size for m in mus), default=0)
@@ -99,6 +110,10 @@ def branch_stability(system, lam, xs, fold_indices=(), options: StabilityOptions
             continue  # points i and i+1 lie on different pieces of the curve
         if any(min(abs(j - i), abs(j - i - 1)) <= options.fold_reach for j in folds):
             continue  # the located fold (its record is already in the list)
+        if rough is not None and (rough[i] or rough[i + 1]):      # next to a grazing point: not located
+            bifs.append({"index": i + 1, "lam": float(0.5 * (lam[i] + lam[i + 1])), "x": np.asarray(xs[i + 1]),
+                         "kind": "non-smooth", "status": "bracketed", "precision": float(abs(lam[i + 1] - lam[i]))})
+            continue
         kind = change_kind(mus[i], mus[i + 1], options)
         if kind == "fold":           # a real multiplier through +1 away from every located fold
             kind = "branch-point"
@@ -114,7 +129,43 @@ def branch_stability(system, lam, xs, fold_indices=(), options: StabilityOptions
         if key not in seen:
             seen.add(key)
             unique.append(b)
-    return StabilityResult(stable, M, unique)
+    return StabilityResult(stable, M, unique, rough)
+
+
+def nonsmooth_points(system, xs, lam, options: StabilityOptions):
+    """Which points are non-smooth for stability (``options.nonsmooth_margin``); None without laws of exponent < 1.
+
+    Parameters
+    ----------
+    system : System
+    xs : sequence of arrays
+    lam : sequence of float
+    options : StabilityOptions
+
+    Returns
+    -------
+    (k,) bool array or None
+    """
+    monitors = system.grazing_monitors()
+    if not monitors:
+        return None
+    return np.array([any(abs(m.margin(x, w)[0]) < options.nonsmooth_margin for m in monitors)
+                     for x, w in zip(xs, lam)], dtype=bool).reshape(len(lam))
+
+
+def _multipliers(system, xs, lam, options, rough, should_stop):
+    """Multipliers of every point; Hill's method at the non-smooth ones."""
+    if rough is None or not rough.any():
+        return points_multipliers(system, xs, lam, options, should_stop=should_stop)
+    out = [None] * len(lam)
+    for mask, opts in ((~rough, options), (rough, options.replace(method="hill"))):
+        idx = np.flatnonzero(mask)
+        got = points_multipliers(system, [xs[i] for i in idx], lam[idx], opts, should_stop=should_stop)
+        if got is None:
+            return None
+        for i, m in zip(idx, got):
+            out[i] = m
+    return out
 
 
 def insert_bifurcations(system, lam, xs, stab, fold_idx, options: StabilityOptions):
@@ -142,11 +193,11 @@ def insert_bifurcations(system, lam, xs, stab, fold_idx, options: StabilityOptio
         The new point lists, a StabilityResult for them, and the fold indices
         and bifurcation records with every index shifted.
     """
-    inserts = sorted((b for b in stab.bifurcations if b["kind"] != "fold"), key=lambda b: b["index"])
+    inserts = sorted((b for b in stab.bifurcations if b["kind"] not in KEPT), key=lambda b: b["index"])
     n_ins = np.zeros(len(lam) + 1, dtype=int)
     for b in inserts:
         n_ins[b["index"]:] += 1
-    new_lam, new_x, new_stable, new_mu = [], [], [], []
+    new_lam, new_x, new_stable, new_mu, new_rough = [], [], [], [], []
     rows = []
     k = 0
     mu_cols = stab.multipliers.shape[1]
@@ -159,17 +210,20 @@ def insert_bifurcations(system, lam, xs, stab, fold_idx, options: StabilityOptio
             new_stable.append(False)
             mu = point_multipliers(system, b["x"], b["lam"], options)
             new_mu.append(np.pad(mu, (0, max(mu_cols - mu.size, 0)), constant_values=np.nan)[:mu_cols])
+            new_rough.append(False)
             k += 1
         new_lam.append(lam[i])
         new_x.append(xs[i])
         new_stable.append(bool(stab.stable[i]))
         new_mu.append(stab.multipliers[i])
+        new_rough.append(bool(stab.nonsmooth[i]) if stab.nonsmooth is not None else False)
     new_folds = [int(i + n_ins[i]) for i in fold_idx]
     for b in stab.bifurcations:
-        if b["kind"] == "fold":
+        if b["kind"] in KEPT:
             rows.append(dict(b, index=int(b["index"] + n_ins[b["index"]])))
     rows.sort(key=lambda r: r["index"])
-    out = StabilityResult(np.array(new_stable), np.array(new_mu).reshape(len(new_lam), mu_cols), rows)
+    out = StabilityResult(np.array(new_stable), np.array(new_mu).reshape(len(new_lam), mu_cols), rows,
+                          None if stab.nonsmooth is None else np.array(new_rough, dtype=bool))
     return new_lam, new_x, out, new_folds, rows
 
 
@@ -224,6 +278,8 @@ def attach_stability(branch: Branch, stab: StabilityResult, bif_rows) -> Branch:
     """
     branch.arrays["stable"] = np.asarray(stab.stable, dtype=bool)
     branch.arrays["multipliers"] = stab.multipliers
+    if stab.nonsmooth is not None:
+        branch.arrays["stability_nonsmooth"] = np.asarray(stab.nonsmooth, dtype=bool)
     if bif_rows:
         idx = np.array([b["index"] for b in bif_rows], dtype=int)
         branch.bifurcations = Table(omega=np.array([b["lam"] for b in bif_rows]), amplitude=branch.amplitude[idx],
@@ -280,5 +336,5 @@ def add_stability(system, branch: Branch, options: StabilityOptions | None = Non
     return attach_stability(branch, stab, bif_rows)
 
 
-__all__ = ["StabilityResult", "branch_stability", "insert_bifurcations", "stability_of_points", "attach_stability",
+__all__ = ["StabilityResult", "branch_stability", "nonsmooth_points", "insert_bifurcations", "stability_of_points", "attach_stability",
            "add_stability"]
