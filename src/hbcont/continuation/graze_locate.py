@@ -92,9 +92,9 @@ def hermite(yA, tA, yB, tB, tau: float, w) -> np.ndarray:
 def hyperplane_solve(system, y_guess, normal, w, options, counters):
     """Newton on ``R(y) = 0, <w normal, y - y_guess> = 0`` with the relaxed corrector's limits.
 
-    Converged when |R| <= ``options.ftol`` or the scaled update is below ``grazing.locate_xtol``
-    (or its quadratic estimate is); gives up after ``grazing.bad_steps`` updates that contract by
-    less than ``grazing.contraction``.
+    Converged when |R| <= ``options.ftol``, or |R| <= ``grazing.locate_ftol`` and the scaled update
+    is below ``grazing.locate_xtol`` (or its quadratic estimate is); gives up after
+    ``grazing.bad_steps`` updates that contract by less than ``grazing.contraction``.
 
     Parameters
     ----------
@@ -126,7 +126,7 @@ def hyperplane_solve(system, y_guess, normal, w, options, counters):
         rmax = float(np.abs(r).max())
         if not math.isfinite(rmax):
             return y, False
-        if rmax <= options.ftol or (last is not None and (last <= g.locate_xtol or (
+        if rmax <= options.ftol or (rmax <= g.locate_ftol and last is not None and (last <= g.locate_xtol or (
                 prev is not None and last * last <= options.quadratic_factor * g.locate_xtol * prev))):
             return y, True
         A[:n, :n], A[:n, n], A[n] = Jx, Jl, wn

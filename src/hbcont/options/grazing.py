@@ -38,6 +38,9 @@ class GrazingOptions(_Options):
     locate_xtol : float
         A hyperplane solve has converged when |R| <= ``ContinuationOptions.ftol`` or its scaled
         update is below this (default 1e-12; also by the quadratic estimate).
+    locate_ftol : float
+        ... provided |R| is below this too (default 1e-11; next to a near-triple zero the
+        Jacobian is so steep that a tiny update can leave |R| ~ 1e-8).
     flag : float
         Points with |s| below this are marked as next to a grazing point (default 1e-3).
     falsi_clamp : float
@@ -72,6 +75,7 @@ class GrazingOptions(_Options):
     omega_tol: float = 1e-11
     locate_max: int = 40
     locate_xtol: float = 1e-12
+    locate_ftol: float = 1e-11
     flag: float = 1e-3
     falsi_clamp: float = 1e-4
     local_plane: float = 0.25
@@ -83,8 +87,8 @@ class GrazingOptions(_Options):
     max_depth: int = 4
 
     def __post_init__(self):
-        for name in ("near", "locate_tol", "omega_tol", "locate_xtol", "flag", "falsi_clamp", "local_plane",
-                     "wander", "fail_gap", "merge", "phase_tol"):
+        for name in ("near", "locate_tol", "omega_tol", "locate_xtol", "locate_ftol", "flag", "falsi_clamp",
+                     "local_plane", "wander", "fail_gap", "merge", "phase_tol"):
             positive(f"continuation.grazing.{name}", getattr(self, name))
         for name in ("max_iter", "locate_max", "bad_steps"):
             count(f"continuation.grazing.{name}", getattr(self, name), 1)

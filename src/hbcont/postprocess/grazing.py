@@ -7,8 +7,8 @@ continuation branch gets
   (s > 0: the law's signal has a valley of |u| at s of its maximum without crossing zero;
   s < 0: a peak of |u|; a grazing point is where s passes through zero);
 * ``grazing`` (n,) bool: the point is next to a grazing point (|s| < ``GrazingOptions.flag``
-  for some law, or it is one of the two points of a step across a grazing point that was only
-  bracketed);
+  for some law, or it is one of the two points inserted next to a located grazing point, or one
+  of the two points of a step across a grazing point that was only bracketed);
 * ``attrs["grazing"]``: the table of grazing points crossed, a dict of equal-length columns
   (:func:`grazing_table` turns it into a :class:`~hbcont.branch.Table`; stored as JSON in HDF5):
   ``omega``, ``law``, ``status``, ``margin_before``, ``margin_after``, ``omega_before``,
@@ -90,6 +90,9 @@ def grazing_arrays(monitors, lam, xs, events, flag: float) -> dict:
     for e in events:
         if e.status != "located":          # only bracketed: the two points of its step are marked
             near |= np.isin(lam, [e.lam_before, e.lam_after])
+        for i in (_index_of(lam, xs, e.lo), _index_of(lam, xs, e.hi)) if e.status == "located" else ():
+            if i >= 0:                     # the two inserted points (one may have no extremum: near-triple zero)
+                near[i] = True
     return {"grazing_margin": margins, "grazing": near}
 
 
