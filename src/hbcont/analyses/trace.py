@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..branch import Branch, Table, validate_name
+from ..branch import Branch, validate_name
 from ..config import load_config
 from ..continuation.pieces import trace_window
 from ..errors import Termination
@@ -11,6 +11,7 @@ from ..options import ContinuationOptions, PieceOptions, StabilityOptions
 from ..postprocess.grazing import grazing_arrays, grazing_columns
 from ..problem import build_system
 from ..stability.branch import attach_stability, stability_of_points
+from ..table import Table
 from ._common import check_option_types, check_result, choice, continuation_options
 
 

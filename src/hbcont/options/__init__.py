@@ -15,7 +15,8 @@ module             options
 ``hb``             :class:`HBOptions`
 ``stability``      :class:`StabilityOptions`, :class:`ShootingOptions`
 ``timedomain``     :class:`SteadyStateOptions`, :class:`RampOptions`
-``postprocess``    :class:`AttractorOptions`
+``postprocess``    :class:`AttractorOptions`, :class:`OrbitOptions`
+``landing``        :class:`LandingOptions`, :class:`SeedOptions`
 =================  =====================================================
 """
 from .base import IMPLICIT, METHODS, _Options, check_integrator
@@ -23,11 +24,14 @@ from .continuation import (ContinuationOptions, FoldCurveOptions, NewtonOptions,
                            SwitchOptions)
 from .grazing import GrazingOptions
 from .hb import QUADRATURES, HBOptions
-from .postprocess import AttractorOptions
+from .landing import LANDING_KINDS, LandingOptions, SeedOptions
+from .postprocess import AttractorOptions, OrbitOptions
 from .stability import FD_SCHEMES, MONODROMY, ShootingOptions, StabilityOptions
 from .timedomain import RampOptions, SteadyStateOptions
 
 __all__ = ["NewtonOptions", "SweepOptions", "ContinuationOptions", "PieceOptions", "FoldCurveOptions", "SwitchOptions",
-           "GrazingOptions", "HBOptions", "StabilityOptions", "ShootingOptions", "SteadyStateOptions", "RampOptions", "AttractorOptions",
+           "GrazingOptions", "HBOptions", "StabilityOptions", "ShootingOptions", "SteadyStateOptions", "RampOptions",
+           "AttractorOptions",
+           "OrbitOptions", "LandingOptions", "SeedOptions", "LANDING_KINDS",
            "QUADRATURES", "MONODROMY", "FD_SCHEMES", "METHODS",
            "IMPLICIT", "check_integrator", "_Options"]
