@@ -1,15 +1,13 @@
 """A whole response curve: its first piece, disconnected pieces at the window ends, isolated branches.
 
-A frequency response can enter the window in several disconnected pieces (past a fold
-that lies outside the window, or on both sides of a point the corrector cannot cross),
-and it can have isolated closed branches (isolas) that touch neither end.  The functions
-here find them with the fresh starts of the system (:meth:`candidate_starts`: the linear
-response and every first-harmonic solution of an amplitude scan), trace each by
-:func:`~hbcont.continuation.palc.continue_branch`, and join the pieces into one
-:class:`~hbcont.continuation.palc.ContinuationResult` whose ``counters["piece_starts"]``
-marks where each piece starts.
-
-Generic over :class:`hbcont._typing.StartingResidual`: never imports ``hb``.
+A frequency response can enter the window in several disconnected pieces (past a fold that lies
+outside the window, or on both sides of a point the corrector cannot cross), and it can have
+isolated closed branches (isolas) that touch neither end.  The functions here find them with the
+fresh starts of the system (:meth:`candidate_starts`: the linear response and every first-harmonic
+solution of an amplitude scan), trace each by :func:`~hbcont.continuation.palc.continue_branch`
+(with the system's grazing monitors), and join the pieces into one
+:class:`~hbcont.continuation.palc.ContinuationResult` whose ``counters["piece_starts"]`` marks
+where each piece starts.  Generic over :class:`hbcont._typing.StartingResidual`: never imports ``hb``.
 """
 from __future__ import annotations
 
@@ -24,8 +22,7 @@ TINY = np.finfo(float).tiny
 
 
 def continue_explained(system, x0, lam0, lam1, opts: ContinuationOptions, should_stop) -> ContinuationResult:
-    """:func:`continue_branch` in Omega; a collapsed step size is explained where the system can
-    (``system.stall_note``: e.g. a force law grazing zero).
+    """:func:`continue_branch` in Omega; a collapsed step size explained (``system.stall_note``).
 
     Parameters
     ----------
@@ -116,8 +113,7 @@ def add_other_pieces(system, first, lam0, lam1, opts, should_stop, options: Piec
     return pieces[0] if len(pieces) == 1 else join_pieces(pieces)
 
 
-def continue_through(system, x0, lam: float, window, opts: ContinuationOptions, should_stop=None,
-                     monitors=()) -> list:
+def continue_through(system, x0, lam: float, window, opts: ContinuationOptions, should_stop=None) -> list:
     """The curve through the solution ``(x0, lam)`` inside ``window = (lo, hi)``, as one or two runs.
 
     From a window end, one run across the whole window (a detached piece comes back to the end
@@ -137,8 +133,6 @@ def continue_through(system, x0, lam: float, window, opts: ContinuationOptions, 
     opts : ContinuationOptions
     should_stop : callable, optional
         Polled at every step.
-    monitors : sequence, optional
-        Grazing monitors (``system.grazing_monitors()``) for laws with exponent < 1.
 
     Returns
     -------
@@ -153,7 +147,7 @@ def continue_through(system, x0, lam: float, window, opts: ContinuationOptions, 
     else:
         runs = [("up", hi, (lam, hi)), ("down", lo, (lo, lam))]
     return [(tag, continue_branch(system, x0, lam, end, options=opts, should_stop=should_stop, window=part,
-                                  lam_name="Omega", monitors=monitors)) for tag, end, part in runs]
+                                  lam_name="Omega")) for tag, end, part in runs]
 
 
 def is_closed(runs) -> bool:
