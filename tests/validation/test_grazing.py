@@ -112,7 +112,9 @@ def test_paper_ship_with_softening_laws_traces_the_whole_window(tmp_path, case, 
     assert len(t) >= 2 and set(t.status) <= {"located", "bracketed"}
     located = np.asarray(t.index)[np.asarray(t.status) == "located"]
     assert located.size >= 2 and np.all(b.arrays["grazing"][located]) and np.all(b.arrays["grazing"][located + 1])
-    assert np.all(np.abs(b.arrays["grazing_margin"][located]).min(axis=1) < 1e-9)
+    # at a grazing point: both inserted points, or one of them at a near-triple zero (no extremum on the other side)
+    s = np.abs(b.arrays["grazing_margin"])
+    assert np.all(np.minimum(s[located].min(axis=1), s[located + 1].min(axis=1)) < 1e-9)
 
 
 hypothesis = pytest.importorskip("hypothesis")
