@@ -1024,21 +1024,21 @@ def test_model_building_blocks_reject_bad_values():
         MDOFModel(**{**ok, "M": np.full((2, 2), np.nan)})
 
 
-def test_a_grazing_point_of_a_q_below_1_spring_is_named_and_the_window_is_traced_from_both_ends():
+def test_a_grazing_point_of_a_q_below_1_spring_is_crossed_located_and_named():
     """Paper ship, q = 0.5, H = 7: near Omega = 1.08 the relative displacement grazes zero, where the
-    residual is not differentiable; the run says so and traces the rest of the window from Omega_max."""
-    from hbcont.hb.signals import grazing_margin
-
+    residual is not differentiable; the run crosses it (it used to stop there), lists it in the grazing
+    table, and a stop there would be explained in one sentence naming the law."""
     import hbcont.problem
+    from hbcont.postprocess.grazing import grazing_table
 
     cfg = hbcont.load_config(PAPER_TOML).set_value("isolator.q", 0.5).with_overrides(harmonics=7)
     b = hbcont.trace(cfg, raise_on_failure=False, stability=False)
-    assert b.termination == "ds-below-min"
-    assert "grazes zero" in b.attrs["message"]
+    assert b.termination == "reached-end", b.attrs["message"]
     assert b.omega.min() == pytest.approx(0.05) and b.omega.max() == pytest.approx(3.0)
-    starts = list(b.piece_starts())
-    assert len(starts) >= 2
-    first_end = starts[1] - 1
+    t = grazing_table(b)
+    k = int(np.argmin(np.abs(np.asarray(t.omega) - 1.0798)))
+    assert abs(t.omega[k] - 1.0797611) < 1e-6 and t.status[k] == "located" and "q = 0.5" in t.law[k]
     system = hbcont.problem.build_system(cfg)
-    x = system.from_coefficients(b.coefficients[first_end])
-    assert grazing_margin(system.res.basis, x) < 1e-4
+    i = int(t.index[k])
+    note = system.stall_note(b.coefficients[i], b.omega[i])
+    assert "isolator spring (q = 0.5) grazes zero" in note and "\n" not in note and note.count(". ") == 0
