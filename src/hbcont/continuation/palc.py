@@ -19,16 +19,20 @@ thin driver that adds the parameter window, fold handling and stopping.
 """
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..errors import Termination
+from ..progress import report
 from ..options import ContinuationOptions, NewtonOptions
 from ..solvers.newton import newton
 from .folds import FoldPoint, locate_fold
 from .grazing import GrazingStepper, step_inserts
 from .stepper import PALCStepper, StepFailure
+
+log = logging.getLogger(__name__)
 
 
 @dataclass
@@ -73,11 +77,13 @@ def _solve_at(system, x0, lam, opts: ContinuationOptions):
                   NewtonOptions(xtol=opts.xtol, ftol=opts.ftol, max_iter=opts.end_max_iter))
 
 
-def _insert_fold(system, st, points, window, options):
+def _insert_fold(system, st, points, window, options, lam_name="lam"):
     """Locate the fold between the last stored point and the stepper's new one; insert it if in the window."""
     lams, xs, ts, folds = points
     fold = locate_fold(system, (xs[-1], lams[-1], ts[-1]), (st.x, st.lam, st.t), options)
     st.counters["linearize"] += fold.evaluations
+    log.info("fold %s at %s = %.10g (precision %.2g, %d evaluations)", fold.status, lam_name, fold.lam,
+             fold.precision, fold.evaluations)
     if window[0] <= fold.lam <= window[1]:
         folds.append((len(xs), fold))
         lams.append(fold.lam)
@@ -143,7 +149,7 @@ def _end_at_edge(system, st, points, window, direction, options, lam_name):
 def continue_branch(system, x0, lam0: float, lam_end: float, *, options: ContinuationOptions = ContinuationOptions(),
                     should_stop=None, window=None, tangent_hint=None, ds0=None, on_step=None,
                     lam_name: str = "lam", closed: bool = False, stop_when=None,
-                    monitors=()) -> ContinuationResult:
+                    progress=None, monitors=()) -> ContinuationResult:
     """Follow the branch through ``(x0, lam0)`` until lam leaves the window.
 
     The window is ``[lam0, lam_end]`` (or ``window=(lo, hi)``).  Folds (sign
@@ -185,6 +191,9 @@ def continue_branch(system, x0, lam0: float, lam_end: float, *, options: Continu
         ``stop_when(x, lam) -> str or None``, asked after every accepted point; a message
         ends the run there with ``Termination.EVENT`` (e.g. a switched branch that has
         rejoined the branch it left).
+    progress : callable, optional
+        ``progress(Progress)`` after every accepted point (task ``"continuation"``:
+        points so far, lam reached, the window, folds found; :mod:`hbcont.progress`).
     monitors : sequence, optional
         Grazing monitors of the residual's non-smooth laws (``system.grazing_monitors()``;
         :mod:`hbcont.continuation.grazing`): the corrector runs relaxed next to grazing points,
@@ -249,7 +258,7 @@ def continue_branch(system, x0, lam0: float, lam_end: float, *, options: Continu
         if monitors:
             fold_at_end = _insert_step_points(system, st, (lams, xs, ts, folds), (lo, hi), options, events)
         elif options.detect_folds and np.sign(st.t[-1]) != np.sign(ts[-1][-1]) and st.t[-1] != 0:
-            _insert_fold(system, st, (lams, xs, ts, folds), (lo, hi), options)
+            _insert_fold(system, st, (lams, xs, ts, folds), (lo, hi), options, lam_name)
         if st.lam > hi or st.lam < lo:
             term, msg = _end_at_edge(system, st, (lams, xs, ts), (lo, hi), direction, options, lam_name)
             break
@@ -258,6 +267,7 @@ def continue_branch(system, x0, lam0: float, lam_end: float, *, options: Continu
         ts.append(st.t)
         if fold_at_end is not None:
             folds.append((len(xs) - 1, fold_at_end))
+        report(progress, "continuation", len(lams), omega=st.lam, window=(lo, hi), found=len(folds))
         event = stop_when(st.x, st.lam) if stop_when is not None else None
         if event:
             term, msg = Termination.EVENT, f"{event} at {lam_name} = {st.lam:.10g}"
@@ -267,6 +277,15 @@ def continue_branch(system, x0, lam0: float, lam_end: float, *, options: Continu
             break
     else:
         msg = f"used all {options.max_steps} steps at {lam_name} = {st.lam:.10g}; {Termination.MAX_STEPS.advice}"
+    return _finish(st, (lams, xs, ts, folds, events), term, msg, (lo, hi), progress, f"{lam_name} = {lam0:.10g}")
+
+
+def _finish(st, points, term, msg, window, progress, start) -> ContinuationResult:
+    """The result of a run: log its end, report the last point, counters with ``points`` and ``last_ds``."""
+    lams, xs, ts, folds, events = points
+    log.info("continuation from %s: %s after %d points (%d steps, %d rejected): %s", start, term.value, len(lams),
+             st.counters["steps"], st.counters["rejected"], msg)
+    report(progress, "continuation", len(lams), omega=lams[-1], window=window, found=len(folds))
     counters = dict(st.counters)
     counters["points"] = len(lams)
     counters["last_ds"] = st.ds
