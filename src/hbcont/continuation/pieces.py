@@ -1,15 +1,13 @@
 """A whole response curve: its first piece, disconnected pieces at the window ends, isolated branches.
 
-A frequency response can enter the window in several disconnected pieces (past a fold
-that lies outside the window, or on both sides of a point the corrector cannot cross),
-and it can have isolated closed branches (isolas) that touch neither end.  The functions
-here find them with the fresh starts of the system (:meth:`candidate_starts`: the linear
-response and every first-harmonic solution of an amplitude scan), trace each by
-:func:`~hbcont.continuation.palc.continue_branch`, and join the pieces into one
-:class:`~hbcont.continuation.palc.ContinuationResult` whose ``counters["piece_starts"]``
-marks where each piece starts.
-
-Generic over :class:`hbcont._typing.StartingResidual`: never imports ``hb``.
+A frequency response can enter the window in several disconnected pieces (past a fold that lies
+outside the window, or on both sides of a point the corrector cannot cross), and it can have
+isolated closed branches (isolas) that touch neither end.  The functions here find them with the
+fresh starts of the system (:meth:`candidate_starts`: the linear response and every first-harmonic
+solution of an amplitude scan), trace each by :func:`~hbcont.continuation.palc.continue_branch`
+(with the system's grazing monitors), and join the pieces into one
+:class:`~hbcont.continuation.palc.ContinuationResult` whose ``counters["piece_starts"]`` marks
+where each piece starts.  Generic over :class:`hbcont._typing.StartingResidual`: never imports ``hb``.
 """
 from __future__ import annotations
 
@@ -30,8 +28,7 @@ TINY = np.finfo(float).tiny
 
 def continue_explained(system, x0, lam0, lam1, opts: ContinuationOptions, should_stop,
                        progress=None) -> ContinuationResult:
-    """:func:`continue_branch` in Omega; a collapsed step size is explained where the system can
-    (``system.stall_note``: e.g. a force law grazing zero).
+    """:func:`continue_branch` in Omega; a collapsed step size explained (``system.stall_note``).
 
     Parameters
     ----------
@@ -51,12 +48,12 @@ def continue_explained(system, x0, lam0, lam1, opts: ContinuationOptions, should
     ContinuationResult
     """
     result = continue_branch(system, x0, lam0, lam1, options=opts, should_stop=should_stop, lam_name="Omega",
-                             progress=progress)
+                             progress=progress, monitors=system.grazing_monitors())
     if result.termination in (Termination.DS_BELOW_MIN, Termination.MAX_STEPS) and len(result.lam):
         note = system.stall_note(result.x[-1], result.lam[-1])
-        if note:
+        if note:        # the specific cause replaces the generic advice
             log.info("why the step size collapsed: %s", note)
-            result.message += "; " + note
+            result.message = result.message.replace("; " + result.termination.advice, "") + "; " + note
     return result
 
 
@@ -230,7 +227,8 @@ def add_isolas(system, result, lam0, lam1, opts, should_stop, options: PieceOpti
             if dist[k] < options.on_piece_rtol:  # every solution is (to interpolation accuracy) on a traced piece
                 break
             iso = continue_branch(system, sols[k], lam, hi, options=opts, should_stop=should_stop,
-                                  window=(lo, hi), lam_name="Omega", closed=True, progress=progress)
+                                  window=(lo, hi), lam_name="Omega", closed=True, progress=progress,
+                                  monitors=system.grazing_monitors())
             if len(iso.lam) < options.min_isola_points:
                 break
             log.info("isola through Omega = %.10g: %d points", lam, len(iso.lam))
@@ -261,7 +259,8 @@ def flatten_pieces(pieces) -> list:
         for a, b in zip(starts, ends):
             folds = [(i - a, f) for i, f in p.folds if a <= i < b]
             out.append(ContinuationResult(p.lam[a:b], p.x[a:b], p.tangent[a:b], folds, p.termination, p.message,
-                                          {k: v for k, v in p.counters.items() if k != "piece_starts"}))
+                                          {k: v for k, v in p.counters.items() if k != "piece_starts"},
+                                          p.grazing if a == 0 else []))
     return out
 
 
@@ -323,7 +322,8 @@ def join_pieces(pieces) -> ContinuationResult:
     if not failed and any(p.termination is Termination.REACHED_END for p in pieces):
         term = Termination.REACHED_END
     return ContinuationResult(np.concatenate(lams), np.concatenate(xs), np.concatenate(ts), folds, term,
-                              f"{len(pieces)} pieces; " + "; ".join(msgs), counters)
+                              f"{len(pieces)} pieces; " + "; ".join(msgs), counters,
+                              [e for p in pieces for e in p.grazing])
 
 
 def trace_window(system, lam0, lam1, opts: ContinuationOptions, should_stop, *, pieces: bool = True,

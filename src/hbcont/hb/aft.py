@@ -28,6 +28,7 @@ from ..options import HBOptions
 from .basis import HarmonicBasis
 from ..models.nonlinear import PowerLaw
 from .polynomial_force import PiecewisePolynomialForce, is_even_integer
+from .graded import GradedZeroCrossingQuadrature
 from .zero_crossing import ZeroCrossingQuadrature
 
 
@@ -294,9 +295,11 @@ def make_quadrature(basis: HarmonicBasis, law, options: HBOptions = HBOptions())
     ``"auto"``: exact for linear laws (degree 1), the minimal uniform AFT for other
     polynomial laws, the closed form between the zero crossings for power laws with an
     even integer exponent (:class:`~hbcont.hb.polynomial_force.PiecewisePolynomialForce`,
-    exact to rounding), zero-crossing Gauss–Jacobi otherwise; ``"uniform"`` forces the
-    N-point AFT, ``"zero-crossing"`` the piecewise quadrature, ``"closed-form"`` the
-    closed form (even integer exponents only).
+    exact to rounding), the graded zero-crossing quadrature for laws with an unbounded slope
+    (exponent < 1: accurate next to grazing points, :mod:`hbcont.hb.graded`), zero-crossing
+    Gauss–Jacobi otherwise; ``"uniform"`` forces the N-point AFT, ``"zero-crossing"`` the
+    plain piecewise quadrature, ``"closed-form"`` the closed form (even integer exponents
+    only), ``"graded"`` the graded one for every non-polynomial law.
 
     Parameters
     ----------
@@ -310,7 +313,7 @@ def make_quadrature(basis: HarmonicBasis, law, options: HBOptions = HBOptions())
 
     Returns
     -------
-    LinearLaw, UniformAFT, PiecewisePolynomialForce or ZeroCrossingQuadrature
+    LinearLaw, UniformAFT, PiecewisePolynomialForce, ZeroCrossingQuadrature or GradedZeroCrossingQuadrature
         All with the methods of :class:`hbcont._typing.Quadrature`.
 
     Raises
@@ -329,14 +332,15 @@ def make_quadrature(basis: HarmonicBasis, law, options: HBOptions = HBOptions())
     >>> quad = make_quadrature(HarmonicBasis(3), PowerLaw(1.0, 0.5))
     >>> F, _ = quad.evaluate(np.array([0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0]))
     >>> type(quad).__name__, bool(abs(F[1] - power_law_lambda(0.5)) < 1e-12)
-    ('ZeroCrossingQuadrature', True)
+    ('GradedZeroCrossingQuadrature', True)
     """
     method = options.quadrature
-    if method == "auto" and law.degree == 1:
+    adaptive = method in ("auto", "graded")
+    if adaptive and law.degree == 1:
         return LinearLaw(basis, law)
     if method == "uniform":
         return UniformAFT(basis, law, minimal=False)
-    if method == "auto" and law.smooth:
+    if adaptive and law.smooth:
         return UniformAFT(basis, law)
     closed = isinstance(law, PowerLaw) and is_even_integer(law.exponent)
     if method == "closed-form" or (method == "auto" and closed):
@@ -344,6 +348,8 @@ def make_quadrature(basis: HarmonicBasis, law, options: HBOptions = HBOptions())
             raise InputError("quadrature", method, "the closed form needs a power law with an even integer "
                              "exponent; use 'auto' or 'zero-crossing'")
         return PiecewisePolynomialForce(basis, law, options)
+    if method == "graded" or (method == "auto" and not law.bounded_slope):
+        return GradedZeroCrossingQuadrature(basis, law, options)
     if method in ("auto", "zero-crossing"):
         return ZeroCrossingQuadrature(basis, law, options)
-    raise InputError("quadrature", method, "use 'auto', 'uniform', 'zero-crossing' or 'closed-form'")
+    raise InputError("quadrature", method, "use 'auto', 'uniform', 'zero-crossing', 'closed-form' or 'graded'")

@@ -94,7 +94,8 @@ class StabilityOptions(_Options):
         multipliers through it (:mod:`hbcont.stability.condensed`: Hill's method with window
         H_s = H and every hull mode, cost independent of the number of modes) wherever it
         resolves the point; unresolved points (the isolator's eigenfunction reaches the window's
-        edge) go to the monodromy, incomplete ones to the rules above (default True).
+        edge) go to the monodromy, incomplete ones to the rules above (default False: opt-in,
+        see docs/stability.md).
     condensed_edge_tol : float
         A point is resolved when the isolator's eigenvectors carry at most this fraction of
         their energy in the two outermost harmonics |j| >= H - 1 of the window (default 1e-4).
@@ -109,6 +110,16 @@ class StabilityOptions(_Options):
     condensed_distinct_tol : float
         Two computed multipliers closer than this (relative) are one exponent found twice, and the
         point is incomplete (default 1e-6).
+    nonsmooth_margin : float
+        A point is *non-smooth* for stability when a force law with exponent < 1 has an extremum
+        of its signal within this fraction of its maximum of zero (|signed margin| below it,
+        :mod:`hbcont.hb.grazing`; default 1e-2): the coefficient f'(u) ~ |u|^(e-1) of the
+        variational equations then has a peak its 2H-harmonic series cannot represent (at the
+        grazing point itself it is not integrable).  There the label comes from Hill's method
+        (the harmonic-balance linearisation; the monodromy of the truncated coefficients gives
+        spurious instabilities, docs/stability.md), the point is marked in
+        ``stability_nonsmooth``, and a label change next to it is recorded as a ``"non-smooth"``
+        bifurcation, bracketed, never located.
     """
 
     method: str = "auto"
@@ -133,13 +144,14 @@ class StabilityOptions(_Options):
     condensed_tol: float = 1e-11
     condensed_max_iter: int = 40
     condensed_distinct_tol: float = 1e-6
+    nonsmooth_margin: float = 1e-2
 
     def __post_init__(self):
         for name in ("condensed_edge_tol", "condensed_copy_edge", "condensed_tol", "condensed_distinct_tol"):
             positive(f"stability.{name}", getattr(self, name))
         count("stability.condensed_max_iter", self.condensed_max_iter, 1)
         check("stability.condensed", self.condensed, isinstance(self.condensed, bool), "use True or False")
-        for name in ("real_tol", "test_real_tol", "monodromy_phase_step"):
+        for name in ("real_tol", "test_real_tol", "monodromy_phase_step", "nonsmooth_margin"):
             positive(f"stability.{name}", getattr(self, name))
         count("stability.locate_max_iter", self.locate_max_iter, 1)
         count("stability.fold_reach", self.fold_reach, 0)

@@ -9,7 +9,11 @@ crossed the unit circle (:mod:`hbcont.stability.classify`):
   already located to the continuation's fold tolerance);
 * a real multiplier through +1 away from a fold: ``"branch-point"``;
 * a real multiplier through -1: ``"period-doubling"``;
-* a complex pair: ``"neimark-sacker"``.
+* a complex pair: ``"neimark-sacker"``;
+* a change next to a point that is non-smooth for stability (a law with exponent < 1 close
+  to grazing, ``StabilityOptions.nonsmooth_margin``): ``"non-smooth"``, bracketed by the two
+  points and not located (there the labels come from Hill's method and the point is marked in
+  ``stability_nonsmooth``).
 
 Period-doubling, Neimark–Sacker and branch points are located on the chord between the
 two points (:func:`hbcont.stability.locate.locate_on_chord`) and inserted into the
@@ -32,6 +36,10 @@ from .multipliers import NUMERICAL_ERRORS, point_multipliers, points_multipliers
 
 log = logging.getLogger(__name__)
 
+#: bifurcation kinds that are points of the branch already (folds) or are only bracketed (non-smooth):
+#: never inserted as new points
+KEPT = ("fold", "non-smooth")
+
 
 @dataclass
 class StabilityResult:
@@ -39,7 +47,8 @@ class StabilityResult:
 
     ``unknown`` marks the points whose multipliers could not be computed (labelled unstable,
     multipliers NaN); ``failures`` lists what failed, one line each (a location that raised is
-    kept as ``"bracketed"``).
+    kept as ``"bracketed"``); ``nonsmooth``, for systems with laws of exponent < 1, the points
+    that are non-smooth for stability (else None).
     """
 
     stable: np.ndarray
@@ -47,6 +56,7 @@ class StabilityResult:
     bifurcations: list = field(default_factory=list)
     unknown: np.ndarray | None = None
     failures: list = field(default_factory=list)
+    nonsmooth: np.ndarray | None = None
 
 
 def branch_stability(system, lam, xs, fold_indices=(), options: StabilityOptions = StabilityOptions(),
@@ -90,7 +100,8 @@ def branch_stability(system, lam, xs, fold_indices=(), options: StabilityOptions
         None when ``should_stop()`` became true.
     """
     lam = np.asarray(lam, dtype=float)
-    mus = points_multipliers(system, xs, lam, options, should_stop=should_stop, progress=progress)
+    rough = nonsmooth_points(system, xs, lam, options)
+    mus = _multipliers(system, xs, lam, options, rough, should_stop, progress)
     if mus is None:
         return None
     k = max((m.size for m in mus), default=0)
@@ -115,6 +126,10 @@ def branch_stability(system, lam, xs, fold_indices=(), options: StabilityOptions
             continue  # points i and i+1 lie on different pieces of the curve, or one is not known
         if any(min(abs(j - i), abs(j - i - 1)) <= options.fold_reach for j in folds):
             continue  # the located fold (its record is already in the list)
+        if rough is not None and (rough[i] or rough[i + 1]):      # next to a grazing point: not located
+            bifs.append({"index": i + 1, "lam": float(0.5 * (lam[i] + lam[i + 1])), "x": np.asarray(xs[i + 1]),
+                         "kind": "non-smooth", "status": "bracketed", "precision": float(abs(lam[i + 1] - lam[i]))})
+            continue
         kind = change_kind(mus[i], mus[i + 1], options)
         if kind == "fold":           # a real multiplier through +1 away from every located fold
             kind = "branch-point"
@@ -136,11 +151,47 @@ def branch_stability(system, lam, xs, fold_indices=(), options: StabilityOptions
         if key not in seen:
             seen.add(key)
             unique.append(b)
-    return StabilityResult(stable, M, unique, unknown, failures)
+    return StabilityResult(stable, M, unique, unknown, failures, rough)
 
 
 #: characters of an exception's text quoted in a failure note
 FAILURE_CHARS = 120
+
+
+def nonsmooth_points(system, xs, lam, options: StabilityOptions):
+    """Which points are non-smooth for stability (``options.nonsmooth_margin``); None without laws of exponent < 1.
+
+    Parameters
+    ----------
+    system : System
+    xs : sequence of arrays
+    lam : sequence of float
+    options : StabilityOptions
+
+    Returns
+    -------
+    (k,) bool array or None
+    """
+    monitors = system.grazing_monitors()
+    if not monitors:
+        return None
+    return np.array([any(abs(m.margin(x, w)[0]) < options.nonsmooth_margin for m in monitors)
+                     for x, w in zip(xs, lam)], dtype=bool).reshape(len(lam))
+
+
+def _multipliers(system, xs, lam, options, rough, should_stop, progress=None):
+    """Multipliers of every point; Hill's method at the non-smooth ones."""
+    if rough is None or not rough.any():
+        return points_multipliers(system, xs, lam, options, should_stop=should_stop, progress=progress)
+    out = [None] * len(lam)
+    for mask, opts in ((~rough, options), (rough, options.replace(method="hill"))):
+        idx = np.flatnonzero(mask)
+        got = points_multipliers(system, [xs[i] for i in idx], lam[idx], opts, should_stop=should_stop)
+        if got is None:
+            return None
+        for i, m in zip(idx, got):
+            out[i] = m
+    return out
 
 
 def insert_bifurcations(system, lam, xs, stab, fold_idx, options: StabilityOptions):
@@ -168,11 +219,11 @@ def insert_bifurcations(system, lam, xs, stab, fold_idx, options: StabilityOptio
         The new point lists, a StabilityResult for them, and the fold indices
         and bifurcation records with every index shifted.
     """
-    inserts = sorted((b for b in stab.bifurcations if b["kind"] != "fold"), key=lambda b: b["index"])
+    inserts = sorted((b for b in stab.bifurcations if b["kind"] not in KEPT), key=lambda b: b["index"])
     n_ins = np.zeros(len(lam) + 1, dtype=int)
     for b in inserts:
         n_ins[b["index"]:] += 1
-    new_lam, new_x, new_stable, new_mu, new_unknown = [], [], [], [], []
+    new_lam, new_x, new_stable, new_mu, new_unknown, new_rough = [], [], [], [], [], []
     unknown = stab.unknown if stab.unknown is not None else np.zeros(len(lam), dtype=bool)
     rows = []
     k = 0
@@ -187,19 +238,22 @@ def insert_bifurcations(system, lam, xs, stab, fold_idx, options: StabilityOptio
             mu = point_multipliers(system, b["x"], b["lam"], options)
             new_mu.append(np.pad(mu, (0, max(mu_cols - mu.size, 0)), constant_values=np.nan)[:mu_cols])
             new_unknown.append(bool(unknown_points([mu])[0]))
+            new_rough.append(False)
             k += 1
         new_lam.append(lam[i])
         new_x.append(xs[i])
         new_stable.append(bool(stab.stable[i]))
         new_mu.append(stab.multipliers[i])
         new_unknown.append(bool(unknown[i]))
+        new_rough.append(bool(stab.nonsmooth[i]) if stab.nonsmooth is not None else False)
     new_folds = [int(i + n_ins[i]) for i in fold_idx]
     for b in stab.bifurcations:
-        if b["kind"] == "fold":
+        if b["kind"] in KEPT:
             rows.append(dict(b, index=int(b["index"] + n_ins[b["index"]])))
     rows.sort(key=lambda r: r["index"])
     out = StabilityResult(np.array(new_stable), np.array(new_mu).reshape(len(new_lam), mu_cols), rows,
-                          np.array(new_unknown, dtype=bool), list(stab.failures))
+                          np.array(new_unknown, dtype=bool), list(stab.failures),
+                          None if stab.nonsmooth is None else np.array(new_rough, dtype=bool))
     return new_lam, new_x, out, new_folds, rows
 
 
@@ -263,6 +317,8 @@ def attach_stability(branch: Branch, stab: StabilityResult, bif_rows) -> Branch:
         note = "; ".join(stab.failures)
         branch.attrs["failure"] = note
         branch.attrs["message"] = f"{branch.attrs.get('message', '')}; {note}".lstrip("; ")
+    if stab.nonsmooth is not None:
+        branch.arrays["stability_nonsmooth"] = np.asarray(stab.nonsmooth, dtype=bool)
     if bif_rows:
         idx = np.array([b["index"] for b in bif_rows], dtype=int)
         branch.bifurcations = Table(omega=np.array([b["lam"] for b in bif_rows]), amplitude=branch.amplitude[idx],
@@ -322,5 +378,5 @@ def add_stability(system, branch: Branch, options: StabilityOptions | None = Non
     return attach_stability(branch, stab, bif_rows)
 
 
-__all__ = ["StabilityResult", "branch_stability", "insert_bifurcations", "stability_of_points", "attach_stability",
+__all__ = ["StabilityResult", "branch_stability", "nonsmooth_points", "insert_bifurcations", "stability_of_points", "attach_stability",
            "add_stability"]
