@@ -15,7 +15,7 @@ from ._version import __version__  # noqa: E402
 from .branch import Branch, Table  # noqa: E402
 from .config import Config, load_config  # noqa: E402
 from .errors import ConvergenceError, InputError, Termination  # noqa: E402
-from .problem import System, build_model, build_system  # noqa: E402
+from .problem import MDOFSystem, System, build_model, build_system  # noqa: E402
 from .analyses.compare import compare  # noqa: E402
 from .analyses.fold_curves import fold_curves  # noqa: E402
 from .analyses.point import solve  # noqa: E402
@@ -228,4 +228,5 @@ def load_all(path):
 
 
 __all__ = ["Branch", "Table", "Config", "load_config", "ConvergenceError", "InputError", "Termination", "System",
+           "MDOFSystem",
            "build_model", "build_system", "compare", "switch", "fold_curves", "ramp", "timesim", "resume", "solve", "sweep", "trace", "save", "load", "load_all", "study", "save_study", "load_study", "__version__"]

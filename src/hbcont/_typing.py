@@ -124,6 +124,8 @@ class ForceLaw(Protocol):
     smooth: bool          # a polynomial: a uniform AFT grid is exact
     degree: int           # its degree (0 when not a polynomial)
     bounded_slope: bool   # f' finite everywhere
+    quadrature: str       # "power", "breakpoints", "uniform" or "hysteretic" (hbcont.hb.aft.make_quadrature)
+    breakpoints: tuple    # values of u where the law has a kink (where the time integrator restarts)
 
     def force(self, u: Array) -> Array:
         """f(u) at the samples u (same shape)."""

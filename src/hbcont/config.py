@@ -15,6 +15,7 @@ from pathlib import Path
 from .checks import integer, real
 from .config_keys import MODELS, SECTIONS, Key
 from .errors import InputError
+from .toml_values import toml_value
 
 # --------------------------------------------------------------- validators
 
@@ -161,10 +162,14 @@ class Config:
         0.1
         """
         section, _, key = dotted.partition(".")
-        if section not in SECTIONS[self.model] or key not in SECTIONS[self.model][section]:
-            known = [f"{s}.{k}" for s, ks in SECTIONS[self.model].items() for k in ks]
-            raise InputError("param", dotted, f"use a config key section.key; known keys are {known}")
+        schema = SECTIONS[self.model].get(section)
         raw = {s: dict(v) if isinstance(v, dict) else v for s, v in self.raw.items()}
+        if schema is not None and not isinstance(schema, dict):      # a structured section ([mdof])
+            raw[section] = schema.set_value(raw.get(section), key, value)
+            return parse_config(raw, source=self.source)
+        if schema is None or key not in schema:
+            known = [f"{s}.{k}" for s, ks in SECTIONS[self.model].items() if isinstance(ks, dict) for k in ks]
+            raise InputError("param", dotted, f"use a config key section.key; known keys are {known}")
         raw.setdefault(section, {})[key] = value
         return parse_config(raw, source=self.source)
 
@@ -218,7 +223,13 @@ def parse_config(data: dict, *, text: str = "", source: str = "<dict>") -> Confi
         if s != "model" and s not in schema:
             raise InputError(s, "section" if isinstance(data[s], dict) else data[s],
                              f"unknown section or key; model {model!r} takes sections {sorted(schema)}")
-    sections = {name: _section(data, name, keys) for name, keys in schema.items()}
+    sections, data = {}, dict(data)
+    for name, keys in schema.items():
+        if isinstance(keys, dict):
+            sections[name] = _section(data, name, keys)
+        else:                   # a structured section ([mdof]): files relative to the config's folder
+            sections[name], data[name], moved = keys.validate(data.get(name), _folder(source))
+            text = "" if moved else text    # relative file names made absolute: regenerate the text
     text = text or to_toml(data)
     a = sections["analysis"]
     if a["omega_min"] >= a["omega_max"]:
@@ -241,6 +252,12 @@ def parse_config(data: dict, *, text: str = "", source: str = "<dict>") -> Confi
         if a["method"] == "paper" and a["harmonics"] != 1:
             raise InputError("analysis.method", "paper", "the paper's closed form has harmonics = 1 only")
     return Config(model, sections, text, source, data)
+
+
+def _folder(source: str) -> Path:
+    """The folder relative file names of a config are resolved against: its file's, else the working directory."""
+    path = Path(source)
+    return path.parent.resolve() if source and path.is_file() else Path.cwd()
 
 
 def config_from_text(text: str, source: str = "<text>") -> Config:
@@ -331,18 +348,10 @@ def to_toml(data: dict) -> str:
     <BLANKLINE>
     """
 
-    def value(v):
-        if isinstance(v, bool):
-            return "true" if v else "false"
-        if isinstance(v, str):
-            return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
-        if isinstance(v, float):
-            return repr(v)
-        return str(v)
-
-    lines = [f"{k} = {value(v)}" for k, v in data.items() if not isinstance(v, dict)]
+    lines = [f"{k} = {toml_value(v)}" for k, v in data.items() if not isinstance(v, dict)]
     for section, table in data.items():
         if isinstance(table, dict):
             lines.append(f"\n[{section}]")
-            lines.extend(f"{k} = {value(v)}" for k, v in table.items())
+            lines.extend(f"{k} = {toml_value(v)}" for k, v in table.items())
     return "\n".join(lines).strip() + "\n"
+

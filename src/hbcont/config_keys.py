@@ -9,6 +9,7 @@ from dataclasses import dataclass
 from typing import Any, Callable
 
 from .limits import MAX_ELASTIC_MODES, MAX_EXPONENT, MAX_HARMONICS, MAX_PERIOD
+from .mdof_keys import MDOF_SECTION
 
 
 @dataclass(frozen=True)
@@ -94,6 +95,13 @@ TWO_DOF_KEYS = {
 }
 
 
+def _outputs_ok(v) -> bool:
+    """A non-empty list of distinct DOF indices >= 0 or DOF names (their range is checked with the model)."""
+    ok = isinstance(v, (list, tuple)) and len(v) > 0 and len(set(map(str, v))) == len(v)
+    return ok and all((isinstance(i, int) and not isinstance(i, bool) and i >= 0) or (isinstance(i, str) and i)
+                      for i in v)
+
+
 ANALYSIS_KEYS = {
     "harmonics": Key(int, f"use an integer from 1 to {MAX_HARMONICS}", lambda v: 1 <= v <= MAX_HARMONICS, 1),
     "period": Key(int, f"use an integer n from 1 to {MAX_PERIOD} (orbits of period n 2 pi / Omega)",
@@ -105,6 +113,7 @@ ANALYSIS_KEYS = {
                   lambda v: v in ("hbm", "paper"), "hbm"),
     "max_steps": Key(int, "use an integer from 1 to 10^7 (continuation step budget)", lambda v: 1 <= v <= 10 ** 7),
     "ds_max": _num("use a number in (0, 10] (largest relative continuation step)", lambda v: 0 < v <= 10),
+    "outputs": Key(list, "use a list of DOF indices (integers >= 0) or DOF names (MDOF models)", _outputs_ok),
 }
 
 
@@ -113,6 +122,8 @@ SECTIONS = {
              "wave": WAVE_KEYS, "analysis": ANALYSIS_KEYS},
     "duffing": {"duffing": DUFFING_KEYS, "analysis": ANALYSIS_KEYS},
     "two-dof": {"two-dof": TWO_DOF_KEYS, "analysis": ANALYSIS_KEYS},
+    # your own system: matrices, elements and reduction, validated by hbcont.mdof_keys
+    "mdof": {"mdof": MDOF_SECTION, "analysis": ANALYSIS_KEYS},
 }
 
 

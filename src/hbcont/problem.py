@@ -12,8 +12,10 @@ looks at classes.
 """
 from __future__ import annotations
 
+import numpy as np
+
 from .checks import check, count
-from .config import load_config
+from .config import Config, load_config, parse_config
 from .config_keys import SECTIONS
 from .errors import InputError
 from .limits import MAX_TIME_SAMPLES
@@ -21,6 +23,7 @@ from .hb.first_harmonic import PaperFirstHarmonic
 from .hb.mdof_residual import MDOFHarmonicBalance
 from .hb.ship_residual import ShipHarmonicBalance
 from .models.mdof import duffing, two_dof
+from .models.mdof_input import mdof_model, with_outputs
 from .models.ship import EquipmentParameters, IsolatorParameters, ShipModel, ShipParameters, WaveParameters
 from .options import QUADRATURES, HBOptions
 from .postprocess.power import mdof_observables, ship_observables
@@ -39,7 +42,9 @@ def build_model(config):
     -------
     ShipModel or MDOFModel
         ``model = "ship"``: the paper's model in nondimensional form (eqs. 10–12);
-        ``"duffing"`` and ``"two-dof"``: :mod:`hbcont.models.mdof`.
+        ``"duffing"`` and ``"two-dof"``: :mod:`hbcont.models.mdof`; ``"mdof"``: the user's
+        matrices and elements (:mod:`hbcont.models.mdof_input`), reduced by Craig–Bampton
+        onto the element DOFs when large.
 
     Raises
     ------
@@ -55,15 +60,20 @@ def build_model(config):
     """
     cfg = load_config(config)
     s = cfg.sections
+    outputs = cfg.analysis.get("outputs")
     if cfg.model == "ship":
+        check("analysis.outputs", outputs, outputs is None, "outputs select DOFs of MDOF models; the ship stores "
+              "its own quantities")
         return ShipModel.from_parameters(
             ShipParameters(**s["ship"]), EquipmentParameters(**s["equipment"]),
             IsolatorParameters(**s["isolator"]), WaveParameters(**s["wave"]))
     if cfg.model == "duffing":
-        return duffing(**s["duffing"])
+        return with_outputs(duffing(**s["duffing"]), outputs)
     if cfg.model == "two-dof":
         t = dict(s["two-dof"])
-        return two_dof(k3=t.pop("cubic"), force=(t.pop("force1"), t.pop("force2")), **t)
+        return with_outputs(two_dof(k3=t.pop("cubic"), force=(t.pop("force1"), t.pop("force2")), **t), outputs)
+    if cfg.model == "mdof":
+        return mdof_model(s["mdof"], outputs)
     raise InputError("model", cfg.model, f"use one of {list(SECTIONS)}")
 
 
@@ -137,4 +147,92 @@ def _mdof_attrs(model) -> dict:
     return {"model": model.name, "Omega0": 1.0, "power_scale": 1.0}
 
 
-__all__ = ["build_model", "build_system", "System"]
+class MDOFSystem(Config):
+    """Your own system from Python: ``M y'' + C y' + K y + sum_e c_e f_e(u_e) = Re(force e^{i Omega t})``.
+
+    A :class:`~hbcont.config.Config` of ``model = "mdof"`` built from arrays, accepted
+    wherever a config is (``trace``, ``sweep``, ``solve``, ``fold_curves``, ``timesim``,
+    ``build_system``; as ``[study] base`` of :func:`hbcont.study`) with the results of the same
+    system written in TOML.  The values are validated as the TOML keys of ``[mdof]`` are
+    (``docs/usage.md``, section 3.5).
+
+    Parameters
+    ----------
+    M, C, K : (n, n) arrays, scipy.sparse matrices or file names
+        Mass, damping and stiffness (M, K symmetric; C may be None with ``rayleigh`` or
+        ``modal_damping``, or for no viscous damping).
+    elements : sequence of dict
+        One table per element, as ``[[mdof.element]]``: ``law`` (a name of
+        :data:`hbcont.mdof_keys.LAWS` or any object with vectorised ``force(u)`` and
+        ``derivative(u)``), ``dof``/``between``/``direction``, ``on`` and the law's parameters.
+    force : (n,) array_like
+        Complex forcing amplitude per DOF (or a dict {DOF: amplitude}).
+    rayleigh : (alpha, beta), optional
+        ``C = alpha M + beta K`` instead of C.
+    modal_damping : float or sequence of float, optional
+        Modal damping ratios instead of C.
+    reduction : dict, optional
+        ``{"method": "auto" | "none" | "craig-bampton", "modes": 20, "static_load": True}``.
+    dof_names : sequence of str, optional
+    force_scale : float
+        Multiplies ``force`` (default 1; a handy study parameter ``mdof.force_scale``).
+    **analysis
+        ``[analysis]`` keys (``harmonics``, ``omega_min``, ``omega_max``, ``period``, ``outputs``, ...);
+        the frequency window may also be given later, as keywords of ``trace`` or ``sweep``.
+
+    Raises
+    ------
+    InputError
+        Any invalid value (one line naming the key, as for a TOML config).
+
+    Examples
+    --------
+    >>> import numpy as np, hbcont
+    >>> sys = hbcont.MDOFSystem([[1.0]], [[0.04]], [[1.0]], [{"law": "cubic", "dof": 0, "coefficient": 1.0}],
+    ...                         [0.3], harmonics=3)
+    >>> b = hbcont.trace(sys, omega_min=0.5, omega_max=3.0, stability=False)
+    >>> len(b.folds)
+    2
+    """
+
+    def __init__(self, M, C, K, elements, force, *, rayleigh=None, modal_damping=None, reduction=None,
+                 dof_names=None, force_scale: float = 1.0, **analysis):
+        table = {"M": M, "K": K, "force": force, "element": list(elements), "force_scale": force_scale}
+        for key, value in (("C", C), ("rayleigh", rayleigh), ("modal_damping", modal_damping),
+                           ("reduction", reduction), ("dof_names", dof_names)):
+            if value is not None:
+                table[key] = list(value) if key == "rayleigh" else value
+        data = {"model": "mdof", "mdof": table, "analysis": dict(analysis)}
+        # the window may come later (trace(system, omega_min=..., omega_max=...)): validate with placeholders
+        window = {"omega_min": analysis.get("omega_min", np.finfo(float).tiny),
+                  "omega_max": analysis.get("omega_max", np.finfo(float).max)}
+        cfg = parse_config(dict(data, analysis=dict(analysis, **window)), source="<MDOFSystem>")
+        Config.__init__(self, cfg.model, cfg.sections, cfg.text, cfg.source, data)
+
+    def with_overrides(self, **analysis) -> Config:
+        """The complete config with ``[analysis]`` keys given or replaced (the window must be known by now).
+
+        Parameters
+        ----------
+        **analysis
+            ``[analysis]`` key -> value (None: keep).
+
+        Returns
+        -------
+        Config
+
+        Raises
+        ------
+        InputError
+            A missing frequency window or any invalid value.
+        """
+        raw = dict(self.raw, analysis=dict(self.raw["analysis"]))
+        raw["analysis"].update({k: v for k, v in analysis.items() if v is not None})
+        return parse_config(raw, source=self.source)
+
+    def __repr__(self) -> str:
+        s = self.sections["mdof"]
+        return f"MDOFSystem({s['n']} DOFs, {len(s['elements'])} element(s))"
+
+
+__all__ = ["build_model", "build_system", "System", "MDOFSystem"]

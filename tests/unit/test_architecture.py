@@ -25,7 +25,8 @@ SRC = Path(__file__).resolve().parents[2] / "src" / "hbcont"
 
 #: bottom to top; "" is the package facade hbcont/__init__.py, which may import anything
 LAYERS = [
-    {"_version", "limits", "errors", "checks", "options", "_typing", "branch", "config", "config_keys"},
+    {"_version", "limits", "errors", "checks", "options", "_typing", "branch", "config", "config_keys",
+     "mdof_keys", "mdof_files", "toml_values"},
     {"solvers"},
     {"models"},
     {"hb"},

@@ -18,6 +18,10 @@ methods (:class:`hbcont._typing.Quadrature`): ``evaluate(x, jacobian)``,
   laws: for ``u|u|^(e-1)`` the error falls like N^-(e+1).
 * :class:`~hbcont.hb.zero_crossing.ZeroCrossingQuadrature` integrates power laws
   piecewise between the zero crossings of ``u`` (Gauss–Jacobi, finite Jacobian for e < 1).
+* :class:`~hbcont.hb.breakpoints.BreakpointQuadrature` integrates piecewise-smooth laws
+  (a gap) between the crossings of their breakpoints (Gauss–Legendre).
+* :class:`~hbcont.hb.hysteresis.HysteresisAFT` marches a law with memory (the Jenkins
+  element) around the sampled period.
 """
 from __future__ import annotations
 
@@ -26,6 +30,8 @@ import numpy as np
 from ..errors import InputError
 from ..options import HBOptions
 from .basis import HarmonicBasis
+from .breakpoints import BreakpointQuadrature
+from .hysteresis import HysteresisAFT
 from .zero_crossing import ZeroCrossingQuadrature
 
 
@@ -291,8 +297,12 @@ def make_quadrature(basis: HarmonicBasis, law, options: HBOptions = HBOptions())
     """The quadrature for ``law`` chosen by ``options.quadrature``.
 
     ``"auto"``: exact for linear laws (degree 1), the minimal uniform AFT for other
-    polynomial laws, zero-crossing Gauss–Jacobi otherwise; ``"uniform"`` forces the
-    N-point AFT, ``"zero-crossing"`` the piecewise quadrature.
+    polynomial laws, zero-crossing Gauss–Jacobi for other power laws; ``"uniform"`` forces the
+    N-point AFT, ``"zero-crossing"`` the piecewise quadrature.  The other laws name their
+    quadrature (``law.quadrature``, :mod:`hbcont.models.laws`): ``"breakpoints"`` (a gap:
+    Gauss–Legendre between the crossings of its breakpoints; the N-point AFT with
+    ``"uniform"``), ``"uniform"`` (regularised friction, user laws) and ``"hysteretic"``
+    (the Jenkins element, always marched on its own grid).
 
     Parameters
     ----------
@@ -306,7 +316,7 @@ def make_quadrature(basis: HarmonicBasis, law, options: HBOptions = HBOptions())
 
     Returns
     -------
-    LinearLaw, UniformAFT or ZeroCrossingQuadrature
+    LinearLaw, UniformAFT, ZeroCrossingQuadrature, BreakpointQuadrature or HysteresisAFT
         All with the methods of :class:`hbcont._typing.Quadrature`.
 
     Raises
@@ -327,6 +337,13 @@ def make_quadrature(basis: HarmonicBasis, law, options: HBOptions = HBOptions())
     ('ZeroCrossingQuadrature', True)
     """
     method = options.quadrature
+    kind = law.quadrature
+    if kind == "hysteretic":
+        return HysteresisAFT(basis, law, options)
+    if kind == "uniform" or (kind == "breakpoints" and method == "uniform"):
+        return UniformAFT(basis, law, minimal=False)
+    if kind == "breakpoints":
+        return BreakpointQuadrature(basis, law, options)
     if method == "auto" and law.degree == 1:
         return LinearLaw(basis, law)
     if method == "uniform":

@@ -322,7 +322,7 @@ class MDOFHarmonicBalance:
             velocity = Omega / self.period * (self.basis.D @ xs[j])
             for kind, quads, signal in (("displacement", disp, xs[j]), ("velocity", vel, velocity)):
                 laws += [(f"the power law (exponent {q.law.exponent:g}) on element coordinate {j} ({kind})",
-                          q.finite_slope, signal) for q in quads]
+                          q.law.bounded_slope, signal) for q in quads]
         return grazing_notes(self.basis, self.options, laws)
 
     # ------------------------------------------------------------ results

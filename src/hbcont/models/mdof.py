@@ -72,6 +72,11 @@ class MDOFModel:
         Model name stored with branches (``"duffing"``, ``"two-dof"``, ...).
     dof_names : tuple of str
         Names of the DOFs (optional).
+    outputs : (k, n) array, optional
+        Rows o with ``o^T y`` a DOF whose amplitude a branch stores (``analysis.outputs``;
+        for a reduced model the rows of the reduction basis, so the outputs are physical DOFs).
+    output_names : tuple of str
+        Their names (``amplitude_<name>``, ``peak_<name>`` on a branch).
 
     Raises
     ------
@@ -87,6 +92,8 @@ class MDOFModel:
     force: np.ndarray
     name: str = "mdof"
     dof_names: tuple = field(default=())
+    outputs: np.ndarray = field(default=None, repr=False)
+    output_names: tuple = field(default=())
 
     def __post_init__(self):
         M, C, K = (np.atleast_2d(np.asarray(a, dtype=float)) for a in (self.M, self.C, self.K))
@@ -106,6 +113,10 @@ class MDOFModel:
         object.__setattr__(self, "C", C)
         object.__setattr__(self, "K", K)
         object.__setattr__(self, "force", f)
+        O = np.zeros((0, n)) if self.outputs is None else np.atleast_2d(np.asarray(self.outputs, dtype=float))
+        if O.shape[1:] != (n,) or O.shape[0] != len(self.output_names):
+            raise InputError("outputs", O.shape, f"use one row of length {n} per output name")
+        object.__setattr__(self, "outputs", O)
 
     @property
     def ndof(self) -> int:

@@ -53,6 +53,9 @@ class PowerLaw:
     coefficient: float
     exponent: float
 
+    #: integrated between the zero crossings of u (:mod:`hbcont.hb.zero_crossing`) unless a polynomial
+    quadrature = "power"
+
     def __post_init__(self):
         if not (np.isfinite(self.exponent) and 0 < self.exponent <= MAX_EXPONENT):
             raise InputError("exponent", self.exponent, f"use 0 < exponent <= {MAX_EXPONENT:g}")
@@ -74,6 +77,11 @@ class PowerLaw:
     def bounded_slope(self) -> bool:
         """f'(u) = c e |u|^(e-1) is finite at u = 0 exactly when e >= 1."""
         return self.exponent >= 1.0
+
+    @property
+    def breakpoints(self) -> tuple:
+        """Where the law is not smooth: (0.0,) unless it is a polynomial."""
+        return () if self.smooth else (0.0,)
 
     def force(self, u):
         """The force ``c sign(u) |u|^e`` (``c u`` exactly for e = 1).
@@ -122,6 +130,8 @@ class Cubic:
     degree = 3
     exponent = 3.0
     bounded_slope = True
+    quadrature = "power"
+    breakpoints = ()
 
     def force(self, u):
         """The force ``c u^3``.

@@ -51,6 +51,13 @@ class HBOptions(_Options):
         Grid of the peak search max |u(theta)| per harmonic (default 64; refined by Newton).
     peak_newton : int
         Newton steps refining the peak (default 4).
+    hysteresis_samples : int
+        N of the grid on which a hysteretic law (the Jenkins element) is marched
+        (:mod:`hbcont.hb.hysteresis`); 0 (default) takes
+        ``max(min_hysteresis_samples, hysteresis_per_coefficient (2H+1))``.
+    min_hysteresis_samples, hysteresis_per_coefficient : int
+        See ``hysteresis_samples`` (defaults 1024 and 32: the stick-slip transitions fall
+        between samples, so the error falls like N^-2, about 1e-5 relative at N = 1024).
     """
 
     time_samples: int = 0
@@ -69,13 +76,17 @@ class HBOptions(_Options):
     scan_decades: float = 9.0
     peak_samples_per_harmonic: int = 64
     peak_newton: int = 4
+    hysteresis_samples: int = 0
+    min_hysteresis_samples: int = 1024
+    hysteresis_per_coefficient: int = 32
 
     def __post_init__(self):
         count("hb.time_samples", self.time_samples, 0)
         count("hb.nodes", self.nodes, 0)
+        count("hb.hysteresis_samples", self.hysteresis_samples, 0)
         for name in ("min_time_samples", "samples_per_coefficient", "min_nodes", "nodes_per_harmonic",
                      "zero_iterations", "grazing_samples", "scan_per_decade", "peak_samples_per_harmonic",
-                     "peak_newton"):
+                     "peak_newton", "min_hysteresis_samples", "hysteresis_per_coefficient"):
             count(f"hb.{name}", getattr(self, name), 1)
         for name in ("zero_step", "slope_floor", "grazing_threshold", "scan_decades"):
             positive(f"hb.{name}", getattr(self, name))
@@ -117,3 +128,20 @@ class HBOptions(_Options):
             ``nodes`` if set, else ``max(min_nodes, nodes_per_harmonic H)``.
         """
         return self.nodes or max(self.min_nodes, self.nodes_per_harmonic * H)
+
+    def hysteresis_samples_for(self, H: int) -> int:
+        """The grid size of a hysteretic law for H harmonics.
+
+        Parameters
+        ----------
+        H : int
+            Number of harmonics.
+
+        Returns
+        -------
+        int
+            ``hysteresis_samples`` if set, else
+            ``max(min_hysteresis_samples, hysteresis_per_coefficient (2H+1))``.
+        """
+        return self.hysteresis_samples or max(self.min_hysteresis_samples,
+                                              self.hysteresis_per_coefficient * (2 * H + 1))

@@ -181,7 +181,10 @@ def mdof_observables(residual, lams, X) -> dict:
     -------
     dict of (n,) arrays: ``amplitude`` (|U_1|), ``peak`` (max |u|), ``P_in`` = <f . y'>,
     ``P_a`` (absorbed by the nonlinear elements), ``P_fluid`` (by C) and the relative
-    ``balance`` (P_in - P_a - P_fluid) / |P_in|, in the model's units.
+    ``balance`` (P_in - P_a - P_fluid) / |P_in|, in the model's units; with several element
+    coordinates or ``analysis.outputs``, ``amplitude_u<j>`` per element coordinate and
+    ``amplitude_<name>``, ``peak_<name>`` per output DOF (then ``amplitude`` and ``peak`` are the
+    first output's).
     """
     lams = np.asarray(lams, dtype=float)
     X = np.asarray(X, dtype=float).reshape(lams.size, residual.n_unknowns)
@@ -208,6 +211,24 @@ def mdof_observables(residual, lams, X) -> dict:
            "balance": (P_in - P_a - P_lin) / scale}
     if n > 1:
         out["subharmonic_amplitude"] = np.abs(U[:, 0, 1])
+    out.update(_dof_outputs(md, U, y, min(n, residual.harmonics)))
+    return out
+
+
+def _dof_outputs(model, U, y, n) -> dict:
+    """``amplitude_<name>``, ``peak_<name>`` of the chosen DOFs (``analysis.outputs``) and of every element
+    coordinate ``u<j>``; with outputs, ``amplitude`` and ``peak`` are those of the first output."""
+    out = {}
+    if not len(model.output_names) and U.shape[1] == 1:
+        return out
+    for j in range(U.shape[1]):
+        out[f"amplitude_u{j}"] = np.abs(U[:, j, n])
+    Y = np.einsum("oi,pki->pok", model.outputs, y)                         # (npts, outputs, H+1)
+    for o, name in enumerate(model.output_names):
+        out[f"amplitude_{name}"] = np.abs(Y[:, o, n])
+        out[f"peak_{name}"] = peak_values(Y[:, o, :])
+    if len(model.output_names):
+        out["amplitude"], out["peak"] = out[f"amplitude_{model.output_names[0]}"], out[f"peak_{model.output_names[0]}"]
     return out
 
 
