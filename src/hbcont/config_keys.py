@@ -113,6 +113,8 @@ ANALYSIS_KEYS = {
                   lambda v: v in ("hbm", "paper"), "hbm"),
     "max_steps": Key(int, "use an integer from 1 to 10^7 (continuation step budget)", lambda v: 1 <= v <= 10 ** 7),
     "ds_max": _num("use a number in (0, 10] (largest relative continuation step)", lambda v: 0 < v <= 10),
+    "max_angle": _num("use an angle in (0, 90) degrees (largest turn of the tangent per step; a Jenkins element's "
+                      "slip onset is a corner of the response curve: 45)", lambda v: 0 < v < 90),
     "outputs": Key(list, "use a list of DOF indices (integers >= 0) or DOF names (MDOF models)", _outputs_ok),
 }
 

@@ -74,8 +74,8 @@ def choice(name: str, value, options) -> str:
 def continuation_options(options, analysis) -> ContinuationOptions:
     """The continuation options of a run: explicit options win, else the config's on top of the defaults.
 
-    The config contributes ``analysis.max_steps`` and ``analysis.ds_max``; a ``ds_max`` below
-    the default ``ds0`` also lowers ``ds0`` to it.
+    The config contributes ``analysis.max_steps``, ``analysis.ds_max`` and ``analysis.max_angle``;
+    a ``ds_max`` below the default ``ds0`` also lowers ``ds0`` to it.
 
     Parameters
     ----------
@@ -98,7 +98,7 @@ def continuation_options(options, analysis) -> ContinuationOptions:
             raise InputError("options", type(options).__name__, "pass a hbcont.options.ContinuationOptions")
         return options
     base = ContinuationOptions()
-    changes = {k: analysis[k] for k in ("max_steps", "ds_max") if k in analysis}
+    changes = {k: analysis[k] for k in ("max_steps", "ds_max", "max_angle") if k in analysis}
     if "ds_max" in changes and changes["ds_max"] < base.ds0:
         changes["ds0"] = changes["ds_max"]
     return base.replace(**changes) if changes else base

@@ -1,16 +1,18 @@
 """The AFT of a law with memory (the Jenkins element): the force marched over the sampled period until periodic.
 
-For a displacement ``u(theta) = S(theta) x`` sampled at N equidistant phases, the law's
-``march`` (:meth:`hbcont.models.laws.Jenkins.march`) returns the periodic force f_i and, per
-sample, the anchor a_i: the last sample where the slider slipped.  While stuck,
+For a displacement ``u(theta) = S(theta) x`` sampled at N equidistant phases and at its local
+extrema (located by Newton on u' = 0, so that u is monotone between consecutive points and
+the sampled play operator is the exact one), the law's ``march``
+(:meth:`hbcont.models.laws.Jenkins.march`) returns the periodic force f_i and, per point, the
+anchor a_i: the last point where the slider moved (a reversal of u).  While stuck,
 ``f_i = +-F_s + k (u_i - u_{a_i})``; while slipping f_i = +-F_s.  So
 
-    F = P f,    dF/dx = P [k (E_i - E_{a_i}) on stuck samples, 0 on slipping ones],
+    F = P f,    dF/dx = P [k (E_i - S(theta_a)) on stuck samples, 0 on slipping ones],
 
-exact derivatives of the sampled scheme (an element that never slips keeps its slider at
-the centre of the range of u: ``E_{a_i}`` is then the mean of the rows at the extremes).  The
-stick-slip transitions fall between samples, so F converges like N^-2: the grid has
-``HBOptions.hysteresis_samples_for(H)`` samples (1024 at least by default; error ~1e-5 relative).
+(du_a/dx = S(theta_a) at an extremum, where u' = 0; an element that never slips keeps its
+slider at the centre of the range of u).  The force at the samples is exact and continuous in
+x; the stick-slip switches fall between samples, so the trapezoidal F converges like N^-2:
+the grid has ``HBOptions.hysteresis_samples_for(H)`` samples (1024 at least by default).
 """
 from __future__ import annotations
 
@@ -18,6 +20,10 @@ import numpy as np
 
 from ..options import HBOptions
 from .basis import HarmonicBasis
+
+
+#: Newton steps on u' = 0 refining each extremum of the displacement from its interpolated start
+EXTREMUM_NEWTON = 2
 
 
 class _Grid:
@@ -66,16 +72,71 @@ class HysteresisAFT:
         self.law = law
         self.options = options
         self.basis = _Grid(basis, options.hysteresis_samples_for(basis.H))
-        self._idx = np.arange(self.basis.N)
+        self._synthesis = basis.synthesis
+        self._D = basis.D
 
-    def _slope_rows(self, u, anchor):
-        """dF/du-sample rows: k (E_i - E_a) on stuck samples, zero on slipping ones."""
+    def _extrema(self, x):
+        """Cells, phases and values of the local extrema of u(theta) (sign changes of u' on the grid).
+
+        Each phase starts from the linear interpolation of u' in its cell and takes
+        ``EXTREMUM_NEWTON`` Newton steps on u' = 0 (kept inside the cell): the start is within
+        O(h^2) of the root, so the phase ends at round-off and the value u(theta_e), flat there,
+        exact.
+        """
+        b = self.basis
+        dx = self._D @ x
+        v = b.E @ dx
+        vn = np.roll(v, -1)
+        cells = np.flatnonzero((v > 0) != (vn > 0))
+        if cells.size == 0:
+            return cells, np.zeros(0), np.zeros(0)
+        h = 2.0 * np.pi / b.N
+        lo = b.theta[cells]
+        t = lo + h * v[cells] / (v[cells] - vn[cells])
+        cd = np.column_stack([dx, self._D @ dx])
+        for _ in range(EXTREMUM_NEWTON):
+            g = self._synthesis(t) @ cd
+            with np.errstate(divide="ignore", invalid="ignore"):
+                t = np.clip(t - g[:, 0] / g[:, 1], lo, lo + h)
+        t = np.where(np.isfinite(t), t, lo)
+        return cells, t, self._synthesis(t) @ x
+
+    def _march(self, x):
+        """The law marched over the samples and the exact extrema of u (u is monotone between them).
+
+        Returns the merged values, the merged positions of the samples, the force at the samples,
+        their anchors (merged positions) and the extrema (cells, phases).
+        """
+        b = self.basis
+        x = np.asarray(x, dtype=float)
+        cells, te, ue = self._extrema(x)
+        values = np.insert(b.E @ x, cells + 1, ue)
+        sample = np.ones(values.size, dtype=bool)
+        sample[cells + 1 + np.arange(cells.size)] = False
+        at = np.flatnonzero(sample)
+        f, anchor = self.law.march(values)
+        return values, sample, at, f[at], anchor[at], te
+
+    def _slope_rows(self, values, sample, at, anchor, te):
+        """k (E_i - row of the anchor) on stuck samples, zero on slipping ones (rows of extrema: S(theta_e))."""
         E = self.basis.E
-        if anchor[0] < 0:                          # never slips: the slider sits at the centre of the range
-            ref = 0.5 * (E[int(np.argmax(u))] + E[int(np.argmin(u))])
-            return self.law.stiffness * (E - ref)
-        stuck = anchor != self._idx
-        return np.where(stuck[:, None], self.law.stiffness * (E - E[anchor]), 0.0)
+        k = self.law.stiffness
+
+        def row(pos):
+            pos = np.atleast_1d(pos)
+            ext = np.cumsum(~sample) - 1                 # index of each merged extremum among the extrema
+            out = np.empty((pos.size, E.shape[1]))
+            is_sample = sample[pos]
+            out[is_sample] = E[np.cumsum(sample)[pos[is_sample]] - 1]
+            if (~is_sample).any():
+                out[~is_sample] = self._synthesis(te[ext[pos[~is_sample]]])
+            return out
+
+        if anchor[0] < 0:                                  # never slips: the slider sits at the centre of the range
+            return k * (E - 0.5 * row([int(np.argmax(values)), int(np.argmin(values))]).sum(axis=0))
+        used, inverse = np.unique(anchor, return_inverse=True)
+        stuck = anchor != at
+        return np.where(stuck[:, None], k * (E - row(used)[inverse]), 0.0)
 
     def evaluate(self, x, jacobian: bool = True):
         """Fourier coefficients of the periodic hysteretic force and their Jacobian.
@@ -92,13 +153,11 @@ class HysteresisAFT:
         (F, J)
             F (2H+1,) and J (2H+1, 2H+1), or None when ``jacobian`` is False.
         """
-        b = self.basis
-        u = b.E @ np.asarray(x, dtype=float)
-        f, anchor = self.law.march(u)
-        F = b.P @ f
+        values, sample, at, f, anchor, te = self._march(x)
+        F = self.basis.P @ f
         if not jacobian:
             return F, None
-        return F, b.P @ self._slope_rows(u, anchor)
+        return F, self.basis.P @ self._slope_rows(values, sample, at, anchor, te)
 
     def state(self, x):
         """The periodic force on the grid and whether each sample slips.
@@ -113,9 +172,8 @@ class HysteresisAFT:
         (theta, f, slipping)
             The grid phases (N,), the force (N,) and a boolean (N,).
         """
-        b = self.basis
-        f, anchor = self.law.march(b.E @ np.asarray(x, dtype=float))
-        return b.theta, f, anchor == self._idx
+        _, _, at, f, anchor, _ = self._march(x)
+        return self.basis.theta, f, anchor == at
 
     def evaluate_columns(self, X) -> np.ndarray:
         """Force coefficients of every column of X (one march per column).

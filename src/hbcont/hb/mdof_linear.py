@@ -52,11 +52,13 @@ def apply_harmonic(G: np.ndarray, V: np.ndarray, m: int, nb: int) -> np.ndarray:
         out[1::2] = gr * a + gi * b
         out[2::2] = -gi * a + gr * b
         return out
-    Vb = V.reshape((m, nb) + V.shape[1:])
-    out = np.zeros_like(Vb)
-    for i in range(m):
-        for j in range(m):
-            out[i] += apply_harmonic(G[:, i:i + 1, j:j + 1], Vb[j], 1, nb)
+    Vb = V.reshape((m, nb, -1))                                  # (m, 2H+1, P)
+    out = np.empty_like(Vb)
+    Gr, Gi = G.real, G.imag
+    a, b = Vb[:, 1::2], Vb[:, 2::2]                              # (m, H, P)
+    out[:, 0] = Gr[0] @ Vb[:, 0]
+    out[:, 1::2] = np.einsum("kij,jkp->ikp", Gr[1:], a) + np.einsum("kij,jkp->ikp", Gi[1:], b)
+    out[:, 2::2] = np.einsum("kij,jkp->ikp", Gr[1:], b) - np.einsum("kij,jkp->ikp", Gi[1:], a)
     return out.reshape(V.shape)
 
 

@@ -23,7 +23,7 @@ from ..options import HBOptions
 from .aft import make_quadrature
 from .basis import HarmonicBasis, check_period
 from .mdof_linear import CondensedReceptance, apply_harmonic
-from .mdof_starts import amplitude_scan_starts
+from .mdof_starts import amplitude_scan_starts, stiffened_start
 from .grazing import grazing_notes
 from .mdof_variational import MDOFVariational
 
@@ -238,8 +238,9 @@ class MDOFHarmonicBalance:
         return self.linear.at(Omega)[2].copy()
 
     def candidate_starts(self, Omega):
-        """Start values: the linear response, then (one element coordinate only) every
-        first-harmonic solution found by an amplitude scan.
+        """Start values: the linear response, the stiffened linear response (every element replaced by
+        its slope at zero, :func:`~hbcont.hb.mdof_starts.stiffened_start`, when one is nonzero), then
+        (one element coordinate only) every first-harmonic solution found by an amplitude scan.
 
         For a trial amplitude A the first harmonic of the element force is
         N(A) A (a describing function, computed by the quadrature), so the
@@ -260,6 +261,9 @@ class MDOFHarmonicBalance:
         (m (2H+1),) array
         """
         yield self.initial_guess(Omega)
+        stiff = stiffened_start(self, Omega)
+        if stiff is not None:
+            yield stiff
         yield from amplitude_scan_starts(self, Omega)
 
     def variational_system(self, x, Omega, m_max: int | None = None, mode_cutoff: float | None = None):

@@ -1,4 +1,8 @@
-"""The fresh starts of a one-coordinate MDOF residual beyond the linear response: an amplitude scan.
+"""The fresh starts of an MDOF residual beyond the linear response: the stiffened linear response, an amplitude scan.
+
+The linear response ignores the elements; where an element is stiff at small amplitude (a
+stuck Jenkins element, a closed contact, a linear spring written as a law) the response with
+every element replaced by its slope at u = 0 is the better start (:func:`stiffened_start`).
 
 For a trial amplitude A of ``x = A cos(theta)`` at the forcing harmonic the first harmonic of the
 element force is N(A) A (a describing function, computed by the residual's quadratures), so the
@@ -62,3 +66,38 @@ def amplitude_scan_starts(residual, Omega):
         x = np.zeros(residual.n_unknowns)
         x[2 * n - 1], x[2 * n] = U.real, -U.imag
         yield x
+
+
+def stiffened_start(residual, Omega):
+    """The forced response with every element replaced by its slope at u = 0, or None when no slope is nonzero.
+
+    At the forcing harmonic ``(I + G_n diag(k_j + i w c_j)) U = u_f`` (k_j, c_j the summed
+    slopes at zero of the displacement and velocity laws on coordinate j, w = Omega).
+    Unbounded slopes (exponents below 1) are left out.
+
+    Parameters
+    ----------
+    residual : MDOFHarmonicBalance
+    Omega : float
+        Forcing frequency.
+
+    Returns
+    -------
+    (m (2H+1),) array or None
+    """
+    def slope(quads):
+        values = [float(q.pointwise_derivative(np.zeros(1))[0]) for q in quads]
+        return sum(v for v in values if np.isfinite(v))
+
+    kd = np.array([slope(d) for d, _ in residual.elements])
+    kv = np.array([slope(v) for _, v in residual.elements])
+    n = residual.period
+    if not (np.any(kd) or np.any(kv)) or residual.harmonics < n:
+        return None
+    G, _, e, _, _ = residual.linear.at(Omega)
+    idx = np.arange(residual.m) * residual.nb
+    uf = e[idx + 2 * n - 1] - 1j * e[idx + 2 * n]
+    U = np.linalg.solve(np.eye(residual.m) + G[n] * (kd + 1j * Omega * kv)[None, :], uf)
+    x = np.zeros(residual.n_unknowns)
+    x[idx + 2 * n - 1], x[idx + 2 * n] = U.real, -U.imag
+    return x

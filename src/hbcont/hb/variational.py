@@ -37,6 +37,10 @@ class PeriodicLinearSystem:
         (q = 2: f' = 2|u|) has a slowly converging series, and a monodromy
         integrated through its truncation can be far off; Hill's method uses
         ``h`` (the truncation consistent with the harmonic balance).
+    hill_resolves : bool
+        False when the coefficients jump by amounts that a truncated Fourier series cannot
+        represent (the reset of a slipping Jenkins element, :mod:`hbcont.hb.mdof_variational`):
+        ``StabilityOptions.method = "auto"`` then takes the monodromy (default True).
     """
 
     A0: np.ndarray
@@ -45,6 +49,7 @@ class PeriodicLinearSystem:
     h: np.ndarray
     Omega: float
     exact: object = field(default=None, compare=False, repr=False)
+    hill_resolves: bool = field(default=True, compare=False)
 
     @property
     def n(self) -> int:

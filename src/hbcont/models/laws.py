@@ -249,34 +249,46 @@ class Jenkins:
     def march(self, u):
         """The periodic slider state along one period of samples.
 
+        With a range of u above 2 F_s / k the periodic state at the global maximum of u is
+        known (the slider at ``u_max - F_s / k``, slipping), so one pass from there gives the
+        periodic force: u is split into monotone runs, on each of which the slider is pushed by
+        ``u -+ F_s / k`` (a running max or min, vectorised).  Exact when u is monotone between
+        consecutive samples (include the extrema of u among the samples).
+
         Parameters
         ----------
         u : (N,) array_like
-            Equidistant samples of one period of the displacement.
+            Samples of one period of the displacement, in phase order.
 
         Returns
         -------
         (f, anchor)
-            The force (N,) and, per sample, the index of the sample where the current stick
-            began (the last slipping sample, ``anchor[i] == i`` while slipping), or -1 when
-            the element never slips (the slider centred in the range of u).
+            The force (N,) and, per sample, the index of the sample where the slider last moved
+            (``anchor[i] == i`` while slipping), or -1 everywhere when the element never slips
+            (the slider centred in the range of u).
         """
-        u = [float(v) for v in np.asarray(u, dtype=float).ravel()]
-        r = self.limit / self.stiffness
-        w = 0.5 * (max(u) + min(u))
-        a = -1
-        n = len(u)
-        ws, anchors = [0.0] * n, [0] * n
-        for sweep in range(2):
-            for i, ui in enumerate(u):
-                if ui - w > r:
-                    w, a = ui - r, i
-                elif ui - w < -r:
-                    w, a = ui + r, i
-                if sweep:
-                    ws[i], anchors[i] = w, a
-        f = self.stiffness * (np.asarray(u) - np.asarray(ws))
-        return np.clip(f, -self.limit, self.limit), np.asarray(anchors, dtype=int)
+        u = np.asarray(u, dtype=float).ravel()
+        n, r, k = u.size, self.limit / self.stiffness, self.stiffness
+        if u.max() - u.min() <= 2.0 * r:
+            return np.clip(k * (u - 0.5 * (u.max() + u.min())), -self.limit, self.limit), np.full(n, -1)
+        top = int(np.argmax(u))
+        v = np.roll(u, -top)
+        step = np.diff(np.append(v, v[0]))
+        turns = np.flatnonzero(step[1:] * step[:-1] < 0) + 1
+        w, a = v[0] - r, 0
+        ws, anchors = np.empty(n), np.empty(n, dtype=int)
+        ws[0], anchors[0] = w, 0
+        for s_, e_ in zip(np.concatenate([[0], turns]), np.concatenate([turns, [n - 1]])):
+            seg = v[s_ + 1:e_ + 1]
+            if not seg.size:
+                continue
+            slip = seg - r >= w if seg[-1] >= v[s_] else seg + r <= w
+            ws[s_ + 1:e_ + 1] = np.maximum(w, seg - r) if seg[-1] >= v[s_] else np.minimum(w, seg + r)
+            idx = np.arange(s_ + 1, e_ + 1)
+            anchors[s_ + 1:e_ + 1] = np.where(slip, idx, a)
+            w, a = ws[e_], int(anchors[e_])
+        f = np.clip(k * (v - ws), -self.limit, self.limit)
+        return np.roll(f, top), (np.roll(anchors, top) + top) % n
 
     def force(self, u):
         """The periodic force along one period of samples u (see the class docstring).

@@ -58,6 +58,10 @@ class HBOptions(_Options):
     min_hysteresis_samples, hysteresis_per_coefficient : int
         See ``hysteresis_samples`` (defaults 1024 and 32: the stick-slip transitions fall
         between samples, so the error falls like N^-2, about 1e-5 relative at N = 1024).
+    hysteresis_reset : float
+        In the variational equations, the perturbation of a slipping Jenkins element's force
+        decays at this rate times the fastest harmonic of the coefficients (default 4: the
+        jump to zero at the start of slip, :mod:`hbcont.hb.mdof_variational`).
     """
 
     time_samples: int = 0
@@ -79,6 +83,7 @@ class HBOptions(_Options):
     hysteresis_samples: int = 0
     min_hysteresis_samples: int = 1024
     hysteresis_per_coefficient: int = 32
+    hysteresis_reset: float = 4.0
 
     def __post_init__(self):
         count("hb.time_samples", self.time_samples, 0)
@@ -88,7 +93,7 @@ class HBOptions(_Options):
                      "zero_iterations", "grazing_samples", "scan_per_decade", "peak_samples_per_harmonic",
                      "peak_newton", "min_hysteresis_samples", "hysteresis_per_coefficient"):
             count(f"hb.{name}", getattr(self, name), 1)
-        for name in ("zero_step", "slope_floor", "grazing_threshold", "scan_decades"):
+        for name in ("zero_step", "slope_floor", "grazing_threshold", "scan_decades", "hysteresis_reset"):
             positive(f"hb.{name}", getattr(self, name))
         check("hb.quadrature", self.quadrature, self.quadrature in QUADRATURES, f"use one of {list(QUADRATURES)}")
 

@@ -83,6 +83,7 @@ class PeriodMap:
         self.variational = variational
         kinks = ode.kinks if options.split_at_kinks else np.zeros((0, self.n))
         self.kinks = np.asarray(kinks, dtype=float).reshape(-1, self.n)
+        self.offsets = ode.kink_offsets if options.split_at_kinks else np.zeros(0)
         self.kw = _settings(ode, options, augmented=variational)
         if not variational:   # the copies are integrated as one flat system: no (size, size) Jacobian
             self.kw = {key: v for key, v in self.kw.items() if key not in ("jac", "vectorized")}
@@ -90,7 +91,8 @@ class PeriodMap:
         self.last = None       # (s0, trajectory, rows of the unperturbed state)
 
     def _run(self, fun, y0, G, copies):
-        traj = integrate(fun, (0.0, self.P), y0, self.kw, kinks=G, dense=True, carry_step=False)
+        traj = integrate(fun, (0.0, self.P), y0, self.kw, kinks=G, dense=True, carry_step=False,
+                         kink_offsets=self.offsets)
         self.nfev += traj.nfev * copies
         return traj
 
@@ -167,6 +169,6 @@ class PeriodMap:
         if self.last is not None and np.array_equal(self.last[0], s0) and self.last[1].success:
             return self.last[1].at(times, self.last[2])
         traj = integrate(self.fun, (0.0, self.P), s0, _settings(self.ode, self.options, False),
-                         kinks=self.kinks, dense=True, carry_step=False)
+                         kinks=self.kinks, dense=True, carry_step=False, kink_offsets=self.offsets)
         self.nfev += traj.nfev
         return traj.at(times, np.arange(self.n)) if traj.success else None

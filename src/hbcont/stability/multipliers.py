@@ -58,8 +58,9 @@ def check_options(options):
 def choose_method(system, psys, Hs: int, options: StabilityOptions) -> str:
     """``options.method``, with "auto" resolved for this point (see :class:`StabilityOptions`).
 
-    "auto" gives ``"hill"`` for orbits with fewer than ``monodromy_min_harmonics``
-    harmonics, and otherwise where the fastest natural frequency of the mean
+    "auto" gives ``"monodromy"`` for a system whose coefficients Hill's truncation cannot
+    carry (``psys.hill_resolves`` False: a Jenkins element), ``"hill"`` for orbits with fewer
+    than ``monodromy_min_harmonics`` harmonics, and otherwise where the fastest natural frequency of the mean
     system is at most (H_s + 1/2) Omega / hill_margin (a Gershgorin bound decides
     first when it can); ``"monodromy"`` elsewhere.
 
@@ -81,6 +82,8 @@ def choose_method(system, psys, Hs: int, options: StabilityOptions) -> str:
     method = options.method
     if method != "auto":
         return method
+    if not psys.hill_resolves:         # coefficients a truncated Fourier series cannot carry (a Jenkins reset)
+        return "monodromy"
     if system.harmonics < options.monodromy_min_harmonics:
         return "hill"
     limit = (Hs + 0.5) * psys.Omega / options.hill_margin

@@ -81,16 +81,17 @@ def frequency_field(ode, Omega: float):
 
 
 class _Crossing:
-    """Terminal solve_ivp event ``g @ y = 0`` in one direction."""
+    """Terminal solve_ivp event ``g @ y = b`` in one direction."""
 
     terminal = True
 
-    def __init__(self, g: np.ndarray, direction: float):
+    def __init__(self, g: np.ndarray, direction: float, offset: float = 0.0):
         self.g = g
         self.direction = float(direction)
+        self.offset = float(offset)
 
     def __call__(self, t, y):
-        return float(self.g @ y)
+        return float(self.g @ y) - self.offset
 
 
 @dataclass
@@ -154,11 +155,12 @@ class Integration:
         return out
 
 
-def _kink_events(G, fun, t, s, fired, skip):
+def _kink_events(G, fun, t, s, fired, skip, offsets=None):
     """One event per kink, looking for its next zero crossing (away from its current side)."""
     if not len(G):
         return [], []
-    g0 = G @ s
+    b = np.zeros(len(G)) if offsets is None else offsets
+    g0 = G @ s - b
     dg0 = G @ fun(t, s)
     events, index = [], []
     for j in range(len(G)):
@@ -167,14 +169,15 @@ def _kink_events(G, fun, t, s, fired, skip):
         # right after a crossing (or exactly at zero) the side is where the argument is heading
         side = np.sign(dg0[j]) if (j == fired or g0[j] == 0.0) else np.sign(g0[j])
         if side != 0.0:
-            events.append(_Crossing(G[j], -side))
+            events.append(_Crossing(G[j], -side, b[j]))
             index.append(j)
     return events, index
 
 
 def integrate(fun, t_span, s0, settings: dict, *, kinks=None, t_eval=None, first_step=None,
-              max_segments: int = MAX_SEGMENTS, dense: bool = False, carry_step: bool = True) -> Integration:
-    """solve_ivp over ``t_span``, restarted at every zero crossing of ``kinks @ s``.
+              max_segments: int = MAX_SEGMENTS, dense: bool = False, carry_step: bool = True,
+              kink_offsets=None) -> Integration:
+    """solve_ivp over ``t_span``, restarted at every zero crossing of ``kinks @ s - kink_offsets``.
 
     Parameters
     ----------
@@ -195,6 +198,9 @@ def integrate(fun, t_span, s0, settings: dict, *, kinks=None, t_eval=None, first
     carry_step : bool
         Start each restarted piece with the last step of the previous one (default True;
         False leaves the first step to solve_ivp, as shooting's period maps do).
+    kink_offsets : (k,) array, optional
+        The values b of ``g @ s = b`` at which each kink lies (``ode.kink_offsets``; default 0:
+        zero crossings; a gap at u = g has its kink at b = g).
 
     Returns
     -------
@@ -203,11 +209,12 @@ def integrate(fun, t_span, s0, settings: dict, *, kinks=None, t_eval=None, first
     t, t_end = float(t_span[0]), float(t_span[1])
     s = np.array(s0, dtype=float)
     G = np.zeros((0, s.size)) if kinks is None else np.asarray(kinks, dtype=float)
+    offsets = None if kink_offsets is None or not len(G) else np.asarray(kink_offsets, dtype=float).reshape(len(G))
     te = None if t_eval is None else np.asarray(t_eval, dtype=float)
     tiny = EVENT_EPS * np.finfo(float).eps * max(1.0, abs(t_end))
     amp, pieces, dense_pieces, nfev, fired, skip, last = np.abs(s), [], [], 0, None, set(), first_step
     for seg in range(1, max_segments + 1):
-        events, index = _kink_events(G, fun, t, s, fired, skip)
+        events, index = _kink_events(G, fun, t, s, fired, skip, offsets)
         nfev += 1 if len(G) else 0
         opts = dict(settings)
         if last is not None:

@@ -9,7 +9,9 @@ For ``M y'' + C y' + K y + sum_e c_e f_e(c_e^T y or c_e^T y') = Re(F e^{i theta}
 
 The analysed coordinates are the distinct element directions
 (:meth:`hbcont.models.mdof.MDOFModel.coordinates`), the unknowns of
-:class:`hbcont.hb.mdof_residual.MDOFHarmonicBalance`.
+:class:`hbcont.hb.mdof_residual.MDOFHarmonicBalance`.  A Jenkins element (a law with
+memory) adds its force as a state: ``s = [y, y', f_1 .. f_J]``
+(:mod:`hbcont.timedomain.mdof_elements`).
 """
 from __future__ import annotations
 
@@ -19,8 +21,9 @@ import numpy as np
 
 from ..hb.basis import HarmonicBasis
 from ..models.mdof import MDOFModel
+from .mdof_elements import JenkinsStates, law_kinks
 from .ship_ode import ShipODE
-from .signals import time_mean, periodic_peak
+from .signals import fourier_coefficients, periodic_peak, time_mean
 
 
 def _element_force(law, u):
@@ -72,18 +75,20 @@ class MDOFODE:
     _laws_d: tuple = field(init=False, repr=False)
     _laws_v: tuple = field(init=False, repr=False)
     _coords: np.ndarray = field(init=False, repr=False)
+    _jenkins: JenkinsStates = field(init=False, repr=False)
 
     def __post_init__(self):
         md = self.model
         n = md.ndof
         Minv = np.linalg.inv(md.M)
-        disp = [e for e in md.elements if e.on == "displacement"]
+        jenkins = JenkinsStates(md.elements, n, Minv)
+        disp = [e for e in md.elements if e.on == "displacement" and e not in jenkins.elements]
         vel = [e for e in md.elements if e.on == "velocity"]
         Dd = np.array([e.direction for e in disp], dtype=float).reshape(len(disp), n)
         Dv = np.array([e.direction for e in vel], dtype=float).reshape(len(vel), n)
         values = {
-            "n_dof": n, "size": 2 * n,
-            "has_jacobian": all(e.law.bounded_slope for e in md.elements),
+            "n_dof": n, "size": 2 * n + jenkins.count, "_jenkins": jenkins,
+            "has_jacobian": all(e.law.bounded_slope for e in md.elements) and not jenkins.count,
             "_Minv": Minv, "_MK": Minv @ md.K, "_MC": Minv @ md.C, "_Dd": Dd, "_Dv": Dv,
             "_Bd": Minv @ Dd.T, "_Bv": Minv @ Dv.T,
             "_laws_d": tuple(e.law for e in disp), "_laws_v": tuple(e.law for e in vel),
@@ -139,7 +144,7 @@ class MDOFODE:
         """
         n = self.n_dof
         S = np.asarray(S).reshape(self.size, -1)
-        return self._forces(self._laws_d, self._Dd @ S[:n]), self._forces(self._laws_v, self._Dv @ S[n:])
+        return self._forces(self._laws_d, self._Dd @ S[:n]), self._forces(self._laws_v, self._Dv @ S[n:2 * n])
 
     def rhs(self, s, load):
         """Time derivative of the state ``[y, y']``.
@@ -157,7 +162,7 @@ class MDOFODE:
         """
         n = self.n_dof
         S = s.reshape(self.size, -1)
-        y, v = S[:n], S[n:]
+        y, v = S[:n], S[n:2 * n]
         acc = (self._Minv @ np.reshape(load, (n, 1))) - self._MK @ y - self._MC @ v
         if self._laws_d:
             acc -= self._Bd @ self._forces(self._laws_d, self._Dd @ y)
@@ -165,7 +170,11 @@ class MDOFODE:
             acc -= self._Bv @ self._forces(self._laws_v, self._Dv @ v)
         out = np.empty_like(S)
         out[:n] = v
-        out[n:] = acc
+        out[n:2 * n] = acc
+        if self._jenkins.count:
+            f = S[2 * n:]
+            out[n:2 * n] -= self._jenkins.B @ f
+            out[2 * n:] = self._jenkins.rate(f, v)
         return out.reshape(s.shape)
 
     def jacobian(self, s) -> np.ndarray:
@@ -195,22 +204,25 @@ class MDOFODE:
 
     @property
     def kinks(self) -> np.ndarray:
-        """Rows g with ``g @ s`` = the argument of a non-smooth element law, (k, size).
+        """Rows g with ``g @ s = b`` where the vector field is not smooth, (k, size); b is :attr:`kink_offsets`.
 
-        An element is non-smooth unless its law says ``smooth`` (polynomial laws:
-        :class:`~hbcont.models.nonlinear.Cubic`, odd-integer power laws).
+        A law's breakpoints (``law.breakpoints``: 0 for a power law that is not a
+        polynomial, the clearance of a gap) on its element coordinate or velocity, and for
+        a Jenkins element its velocity reversals and ``f = +-F_s``.
         """
-        n = self.n_dof
-        rows = []
-        for e in self.model.elements:
-            if e.law.smooth:
-                continue
-            g = np.zeros(self.size)
-            sl = slice(0, n) if e.on == "displacement" else slice(n, 2 * n)
-            g[sl] = e.direction
-            if not any(np.array_equal(g, r) for r in rows):
-                rows.append(g)
-        return np.array(rows, dtype=float).reshape(len(rows), self.size)
+        return self._kinks()[0]
+
+    @property
+    def kink_offsets(self) -> np.ndarray:
+        """The values b of the kinks ``g @ s = b``, (k,)."""
+        return self._kinks()[1]
+
+    def _kinks(self):
+        G, b = law_kinks(self.model.elements, self.n_dof, self.size)
+        if self._jenkins.count:
+            Gj, bj = self._jenkins.kinks(self.size)
+            G, b = np.vstack([G, Gj]), np.concatenate([b, bj])
+        return G, b
 
     # ------------------------------------------------------------ outputs
     @property
@@ -258,16 +270,16 @@ class MDOFODE:
         """
         n = self.n_dof
         S = np.asarray(S, dtype=float)
-        v = S[n:]
+        v = S[n:2 * n]
         loads = self.load(self.forcing(Omega)[:, None], Omega * np.asarray(T)[None, :])
         P_in = time_mean(np.sum(loads * v, axis=0))
         Fd, Fv = self.element_forces(S)
-        # displacement elements (springs) have zero mean power over a period; only the velocity ones absorb
-        P_a = time_mean(np.sum(Fv * (self._Dv @ v), axis=0))
+        # memoryless springs have zero mean power over a period; dampers and Jenkins elements absorb
+        P_a = time_mean(np.sum(Fv * (self._Dv @ v), axis=0) + np.sum(S[2 * n:] * (self._jenkins.D @ v), axis=0))
         P_fluid = time_mean(np.sum(v * (self.model.C @ v), axis=0))
         c = np.atleast_2d(coefficients)
         scale = max(abs(P_in), np.finfo(float).tiny)
-        return {
+        out = {
             "amplitude": float(np.hypot(c[0, 1], c[0, 2])),
             "peak": periodic_peak(self.output(S)[0]),
             "P_in": P_in,
@@ -275,6 +287,13 @@ class MDOFODE:
             "P_fluid": P_fluid,
             "balance": (P_in - P_a - P_fluid) / scale,
         }
+        for o, name in enumerate(self.model.output_names):       # analysis.outputs: the first is "amplitude"
+            yo = self.model.outputs[o] @ S[:n]
+            co = fourier_coefficients(yo[None, :], 1)[0]
+            out[f"amplitude_{name}"], out[f"peak_{name}"] = float(np.hypot(co[1], co[2])), periodic_peak(yo)
+            if o == 0:
+                out["amplitude"], out["peak"] = out[f"amplitude_{name}"], out[f"peak_{name}"]
+        return out
 
     # ------------------------------------------------------------ harmonic start
     def state_from_harmonics(self, y: np.ndarray, Omega: float, theta: float = 0.0) -> np.ndarray:
@@ -315,4 +334,7 @@ class MDOFODE:
         -------
         (size,) array
         """
-        return self.state_from_harmonics(residual.linear_response(x, Omega), Omega / residual.period)
+        s = self.state_from_harmonics(residual.linear_response(x, Omega), Omega / residual.period)
+        if not self._jenkins.count:
+            return s
+        return np.concatenate([s, self._jenkins.initial(residual, x, Omega, self._coords)])

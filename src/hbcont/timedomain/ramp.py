@@ -297,7 +297,8 @@ def ramp(system, omega_start: float, omega_end: float, *, initial_state=None,
     kw = ivp_settings(ode, options.method, options.rtol, options.atol, options.max_step)
     run = integrate(ramp_field(ode, schedule), (0.0, schedule.duration), s0, kw,
                     kinks=ode.kinks if options.split_at_kinks else None, t_eval=grid,
-                    max_segments=max(_MIN_SEGMENTS, _CROSSINGS_PER_CYCLE * (W + 1)))
+                    max_segments=max(_MIN_SEGMENTS, _CROSSINGS_PER_CYCLE * (W + 1)),
+                    kink_offsets=ode.kink_offsets if options.split_at_kinks else None)
     if run.success:
         status = RampStatus.COMPLETED
         done = W

@@ -205,6 +205,11 @@ class ShipODE:
         rows = [i for i, (e, on) in enumerate(((m.q, True), (m.p, m.eta > 0.0))) if on and not odd_integer(e)]
         return np.eye(self.size)[rows]
 
+    @property
+    def kink_offsets(self) -> np.ndarray:
+        """Where each kink lies, ``g @ s = 0`` for every row of :attr:`kinks`, (k,)."""
+        return np.zeros(len(self.kinks))
+
     # ------------------------------------------------------------ outputs
     @property
     def n_outputs(self) -> int:

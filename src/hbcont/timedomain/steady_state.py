@@ -222,13 +222,14 @@ def steady_state(system, Omega: float, *, harmonics: int = 7, initial_state=None
     fun = frequency_field(ode, Omega)
     kw = ivp_settings(ode, options.method, options.rtol, options.atol, options.max_step)
     kinks = ode.kinks if options.split_at_kinks else None
+    offsets = ode.kink_offsets if options.split_at_kinks else None
     M = options.max_subharmonic
     changes, nfev, first, k = [], 0, None, 0
     history = [s]                       # period-end states, newest last (up to M + 1)
     streak = np.zeros(M + 1, dtype=int)  # consecutive periods with |s_k - s_(k-m)| <= tol, m = 1..M
     status, order = SteadyStateStatus.MAX_PERIODS, 1
     while k < options.max_periods:
-        run = integrate(fun, (k * P, (k + 1) * P), s, kw, kinks=kinks, first_step=first)
+        run = integrate(fun, (k * P, (k + 1) * P), s, kw, kinks=kinks, first_step=first, kink_offsets=offsets)
         nfev += run.nfev
         if not run.success:
             return _failed(run, k, P, s, changes, nfev, Omega, harmonics, options)
@@ -275,7 +276,8 @@ def _sampled(ode, fun, kw, kinks, s, k, P, Omega, H, changes, nfev, status, orde
     """Sample period k+1 at N equidistant times and analyse it."""
     N = options.samples
     grid = (k + np.arange(N + 1) / N) * P          # N samples plus the period end
-    run = integrate(fun, (grid[0], grid[-1]), s, kw, kinks=kinks, t_eval=grid)
+    run = integrate(fun, (grid[0], grid[-1]), s, kw, kinks=kinks, t_eval=grid,
+                    kink_offsets=ode.kink_offsets if kinks is not None else None)
     nfev += run.nfev
     if not run.success:
         return _failed(run, k, P, s, changes, nfev, Omega, H, options)
