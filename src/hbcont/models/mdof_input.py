@@ -18,7 +18,8 @@ import scipy.linalg
 import scipy.sparse as sp
 
 from ..errors import InputError
-from .laws import Gap, Jenkins, TanhFriction, UserLaw
+from .laws import Gap, Jenkins, TanhFriction
+from .user_law import UserLaw
 from .mdof import Element, MDOFModel
 from .nonlinear import Cubic, PowerLaw
 from .reduction import SINGULAR_REMEDY, craig_bampton
