@@ -278,13 +278,13 @@ class MDOFHarmonicBalance:
         m_max : int, optional
             Highest harmonic of the periodic coefficients (default 2H).
         mode_cutoff : float, optional
-            Accepted for the common protocol and ignored (every DOF is a state).
+            Drop modes off the element DOFs above ``mode_cutoff (H + 1) Omega / n`` (:mod:`hbcont.hb.mdof_interior`).
 
         Returns
         -------
         PeriodicLinearSystem
         """
-        return self._variational.system(x, Omega, m_max)
+        return self._variational.system(x, Omega, m_max, mode_cutoff)
 
     def variational_systems(self, xs, Omegas, m_max: int | None = None, mode_cutoff: float | None = None) -> list:
         """:meth:`variational_system` of many orbits, the derivative harmonics computed for all at once.
@@ -295,13 +295,13 @@ class MDOFHarmonicBalance:
         Omegas : sequence of float
         m_max : int, optional
         mode_cutoff : float, optional
-            Ignored.
+            As for :meth:`variational_system`.
 
         Returns
         -------
         list of PeriodicLinearSystem
         """
-        return self._variational.systems(xs, Omegas, m_max)
+        return self._variational.systems(xs, Omegas, m_max, mode_cutoff)
 
     def grazing(self, x, Omega) -> list:
         """Descriptions of the elements with an unbounded slope (exponent < 1) whose signal grazes zero at x.

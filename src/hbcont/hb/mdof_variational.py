@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .mdof_interior import InteriorModes
 from .variational import PeriodicLinearSystem
 
 
@@ -36,43 +37,62 @@ class MDOFVariational:
             setattr(self, name, getattr(residual, name))
         laws = [e.law for e in self.model.elements if e.law.quadrature == "hysteretic"]
         self._jenkins = {id(law): k for k, law in enumerate(laws)}
-        self._var = self._variational_constants()
+        md = self.model
+        self._var = self._variational_constants(md.M, md.C, md.K, self.Cd)
+        self._interior = None
+        self._cut = {}
+
+    def _constants(self, wb, mode_cutoff):
+        """The variational constants for the base frequency wb: the model's, or those with the interior
+        modes above ``mode_cutoff (H + 1) wb`` dropped (:mod:`hbcont.hb.mdof_interior`)."""
+        if mode_cutoff is None:
+            return self._var
+        if self._interior is None:
+            self._interior = InteriorModes(self.model, self.Cd)
+        modes = self._interior
+        kept = modes.kept(mode_cutoff * (self.harmonics + 1) * wb)
+        if kept == modes.frequencies.size:
+            return self._var
+        if kept not in self._cut:
+            M, C, K, T = modes.reduced(kept)
+            self._cut[kept] = self._variational_constants(M, C, K, self.Cd @ T)
+        return self._cut[kept]
 
     # ------------------------------------------------------------ stability
-    def _variational_constants(self):
-        md = self.model
-        n = md.ndof
+    def _variational_constants(self, M, C, K, Cd):
+        n = M.shape[0]
         size = 2 * n + len(self._jenkins)
-        Minv = np.linalg.inv(md.M)
+        Minv = np.linalg.inv(M)
         A0 = np.zeros((size, size))
         A0[:n, n:2 * n] = np.eye(n)
-        A0[n:2 * n, :n] = -Minv @ md.K
-        A0[n:2 * n, n:2 * n] = -Minv @ md.C
+        A0[n:2 * n, :n] = -Minv @ K
+        A0[n:2 * n, n:2 * n] = -Minv @ C
         Bs, Rs, which = [], [], []
         zero = np.zeros(size - 2 * n)
         for j, (disp, vel) in enumerate(self.elements):
-            Bcol = np.concatenate([np.zeros(n), -Minv @ self.Cd[j], zero])
+            Bcol = np.concatenate([np.zeros(n), -Minv @ Cd[j], zero])
             for i, q in enumerate(disp):
                 if id(q.law) in self._jenkins:
-                    self._jenkins_terms(A0, Bs, Rs, which, j, i, q, Bcol)
+                    self._jenkins_terms(A0, Bs, Rs, which, (j, i, q, Bcol, Cd[j]))
                     continue
                 Bs.append(Bcol)
-                Rs.append(np.concatenate([self.Cd[j], np.zeros(n), zero]))
+                Rs.append(np.concatenate([Cd[j], np.zeros(n), zero]))
                 which.append((j, "d", i))
             for i in range(len(vel)):
                 Bs.append(Bcol)
-                Rs.append(np.concatenate([np.zeros(n), self.Cd[j], zero]))
+                Rs.append(np.concatenate([np.zeros(n), Cd[j], zero]))
                 which.append((j, "v", i))
         return A0, np.array(Bs).reshape(-1, size), np.array(Rs).reshape(-1, size), which
 
-    def _jenkins_terms(self, A0, Bs, Rs, which, j, i, q, Bcol):
+    def _jenkins_terms(self, A0, Bs, Rs, which, term):
         """The force state of a Jenkins element: its coupling in A0, the stick and the reset terms."""
-        n = self.model.ndof
+        j, i, q, Bcol, c = term
+        n = c.size
         e = np.zeros(A0.shape[0])
         e[2 * n + self._jenkins[id(q.law)]] = 1.0
         A0[:, e > 0] += Bcol[:, None]                        # y'' = ... - M^-1 c f
         Bs += [e, e]
-        Rs += [np.concatenate([np.zeros(n), self.Cd[j], np.zeros(A0.shape[0] - 2 * n)]), e]
+        Rs += [np.concatenate([np.zeros(n), c, np.zeros(A0.shape[0] - 2 * n)]), e]
         which += [(j, "stick", i), (j, "reset", i)]
 
     def _hysteretic(self, q, x, wb, m_max):
@@ -85,7 +105,7 @@ class MDOFVariational:
             raise ValueError(f"hysteresis_samples: N = {N} resolves derivative harmonics up to {N // 2}")
         return [np.fft.rfft(v)[:m_max + 1] / N for v in values], values
 
-    def system(self, x, Omega, m_max: int | None = None):
+    def system(self, x, Omega, m_max: int | None = None, mode_cutoff: float | None = None):
         """The linearised equations of motion about the orbit x (for Hill's method and the monodromy).
 
         Parameters
@@ -97,18 +117,19 @@ class MDOFVariational:
         m_max : int, optional
             Highest Fourier coefficient of the periodic coefficients kept (default 2H).
         mode_cutoff : float, optional
-            Accepted for the common protocol and ignored: every DOF of the model is a
-            state (reduce the model first to shrink the stability problem).
+            Drop the fixed-interface modes off the element DOFs faster than
+            ``mode_cutoff (H + 1) Omega / n`` (:mod:`hbcont.hb.mdof_interior`); None keeps every DOF.
 
         Returns
         -------
         PeriodicLinearSystem
-            ``s' = A(t) s`` with state ``[y, y']`` (every DOF of the model); period 2 pi / Omega.
+            ``s' = A(t) s`` with state ``[y, y']`` (every DOF of the model, or the element DOFs and
+            the kept interior modes), plus a force per Jenkins element; period 2 pi / Omega.
         """
         b = self.basis
         wb = Omega / self.period
         m_max = 2 * self.harmonics if m_max is None else m_max
-        A0, B, R, which = self._var
+        A0, B, R, which = self._constants(wb, mode_cutoff)
         xs = np.asarray(x, dtype=float).reshape(self.m, self.nb)
         hs, grids = [], {}
         for j, kind, i in which:
@@ -162,7 +183,7 @@ class MDOFVariational:
             return out
         return exact
 
-    def systems(self, xs, Omegas, m_max: int | None = None) -> list:
+    def systems(self, xs, Omegas, m_max: int | None = None, mode_cutoff: float | None = None) -> list:
         """:meth:`variational_system` of many orbits, the derivative harmonics computed for all at once.
 
         Parameters
@@ -180,12 +201,12 @@ class MDOFVariational:
         list of PeriodicLinearSystem
             One per orbit, in order.
         """
-        if self._jenkins:
-            return [self.system(x, w, m_max) for x, w in zip(xs, Omegas)]
+        Om = np.asarray(Omegas, dtype=float) / self.period            # base frequencies
+        if self._jenkins or (mode_cutoff is not None and len({id(self._constants(w, mode_cutoff)) for w in Om}) > 1):
+            return [self.system(x, w, m_max, mode_cutoff) for x, w in zip(xs, Omegas)]
         b = self.basis
         m_max = 2 * self.harmonics if m_max is None else m_max
-        A0, B, R, which = self._var
-        Om = np.asarray(Omegas, dtype=float) / self.period            # base frequencies
+        A0, B, R, which = self._constants(Om[0], mode_cutoff) if Om.size else self._var
         X = np.asarray(xs, dtype=float).reshape(len(Om), self.m, self.nb)
         hs = []
         for j, kind, i in which:
