@@ -23,7 +23,7 @@ from ..options import HBOptions
 from .aft import make_quadrature
 from .basis import HarmonicBasis, check_period
 from .mdof_linear import CondensedReceptance, apply_harmonic
-from .mdof_starts import amplitude_scan_starts, stiffened_start
+from .mdof_starts import amplitude_scan_starts, force_ramp_starts, stiffened_start
 from .grazing import grazing_notes
 from .mdof_variational import MDOFVariational
 
@@ -242,14 +242,10 @@ class MDOFHarmonicBalance:
         its slope at zero, :func:`~hbcont.hb.mdof_starts.stiffened_start`, when one is nonzero), then
         (one element coordinate only) every first-harmonic solution found by an amplitude scan.
 
-        For a trial amplitude A the first harmonic of the element force is
-        N(A) A (a describing function, computed by the quadrature), so the
-        condensed first-harmonic equation is linear in U: U = u_f / (1 + G_1 N(A));
-        the solutions are the roots of |U(A)| - A on a log grid of A
-        (:func:`~hbcont.solvers.scan.scan_roots`).  A generator: the scan runs only if
-        the linear start is not enough.  The grid has ``options.scan_per_decade``
-        points per decade over ``options.scan_decades`` decades, a third of them
-        below the linear response.
+        The scan: for a trial amplitude A the first harmonic of the element force is N(A) A,
+        so U = u_f / (1 + G_1 N(A)); the roots of |U(A)| - A on a log grid of A (``options.
+        scan_per_decade`` per decade over ``options.scan_decades`` decades).  Last a force ramp
+        (:func:`~hbcont.hb.mdof_starts.force_ramp_starts`).  Each runs only if those before fail.
 
         Parameters
         ----------
@@ -265,6 +261,7 @@ class MDOFHarmonicBalance:
         if stiff is not None:
             yield stiff
         yield from amplitude_scan_starts(self, Omega)
+        yield from force_ramp_starts(self, Omega)
 
     def variational_system(self, x, Omega, m_max: int | None = None, mode_cutoff: float | None = None):
         """Linearised equations of motion about the orbit x; state ``[y, y']`` (:mod:`hbcont.hb.mdof_variational`).

@@ -1,4 +1,4 @@
-"""The fresh starts of an MDOF residual beyond the linear response: the stiffened linear response, an amplitude scan.
+"""The fresh starts of an MDOF residual beyond the linear response: the stiffened linear response, an amplitude scan, a force ramp.
 
 The linear response ignores the elements; where an element is stiff at small amplitude (a
 stuck Jenkins element, a closed contact, a linear spring written as a law) the response with
@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..options import NewtonOptions
+from ..solvers.newton import newton
 from ..solvers.scan import scan_roots
 
 
@@ -101,3 +103,54 @@ def stiffened_start(residual, Omega):
     x = np.zeros(residual.n_unknowns)
     x[idx + 2 * n - 1], x[idx + 2 * n] = U.real, -U.imag
     return x
+
+
+def force_ramp_starts(residual, Omega):
+    """The solution at Omega reached by ramping the force up from a small fraction (a homotopy; a generator).
+
+    Solves ``R(x) + (1 - s) e = 0`` (``R = x - e + G F(x)``, e the linear response, so the
+    force is ``s f``) by Newton for ``s = s_0, s_0 g, s_0 g^2, ... , 1``, each solve started
+    from the previous solution scaled by the ratio of the fractions; a failed solve takes
+    ``g <- sqrt(g)`` from the last solution, and the ramp gives up below
+    ``options.ramp_min_growth``.  At ``s_0 = options.ramp_first`` the response is nearly linear
+    (a closed gap, a stuck friction element: the stiffened start), which is what makes a start
+    far inside a strongly nonlinear regime reachable.  Assumes no fold in s at this Omega.
+
+    Parameters
+    ----------
+    residual : MDOFHarmonicBalance
+    Omega : float
+        Forcing frequency.
+
+    Yields
+    -------
+    (m (2H+1),) array
+        The converged solution of the full force; nothing when the ramp gave up.
+    """
+    o = residual.options
+    e = residual.initial_guess(Omega)
+    if not np.any(e):
+        return
+    stiff = stiffened_start(residual, Omega)
+    s, g = o.ramp_first, o.ramp_growth
+    x, s_ok, x_ok = s * (e if stiff is None else stiff), None, None
+    while g >= o.ramp_min_growth:
+        fraction = s
+        sol = newton(lambda z: _shifted(residual.linearize(z, Omega, False), (1.0 - fraction) * e), x, NewtonOptions())
+        if sol.converged:
+            if s == 1.0:
+                yield sol.x
+                return
+            s_ok, x_ok = s, sol.x
+        elif s_ok is None:
+            return
+        else:
+            g = np.sqrt(g)
+        s = min(1.0, s_ok * g)
+        x = x_ok * (s / s_ok)
+
+
+def _shifted(linearization, shift):
+    """``(R + shift, J)`` of a ``(R, J, dR)`` linearization."""
+    r, J, _ = linearization
+    return r + shift, J

@@ -62,6 +62,11 @@ class HBOptions(_Options):
         In the variational equations, the perturbation of a slipping Jenkins element's force
         decays at this rate times the fastest harmonic of the coefficients (default 4: the
         jump to zero at the start of slip, :mod:`hbcont.hb.mdof_variational`).
+    ramp_first, ramp_growth, ramp_min_growth : float
+        The force-ramp start of MDOF models (:func:`hbcont.hb.mdof_starts.force_ramp_start`):
+        the first fraction of the force (default 1e-3), the factor between fractions
+        (default 4, square-rooted after a failed solve) and the factor below which the
+        ramp gives up (default 1.001).
     """
 
     time_samples: int = 0
@@ -84,6 +89,9 @@ class HBOptions(_Options):
     min_hysteresis_samples: int = 1024
     hysteresis_per_coefficient: int = 32
     hysteresis_reset: float = 4.0
+    ramp_first: float = 1e-3
+    ramp_growth: float = 4.0
+    ramp_min_growth: float = 1.001
 
     def __post_init__(self):
         count("hb.time_samples", self.time_samples, 0)
@@ -93,8 +101,11 @@ class HBOptions(_Options):
                      "zero_iterations", "grazing_samples", "scan_per_decade", "peak_samples_per_harmonic",
                      "peak_newton", "min_hysteresis_samples", "hysteresis_per_coefficient"):
             count(f"hb.{name}", getattr(self, name), 1)
-        for name in ("zero_step", "slope_floor", "grazing_threshold", "scan_decades", "hysteresis_reset"):
+        for name in ("zero_step", "slope_floor", "grazing_threshold", "scan_decades", "hysteresis_reset",
+                     "ramp_first"):
             positive(f"hb.{name}", getattr(self, name))
+        for name in ("ramp_growth", "ramp_min_growth"):
+            check(f"hb.{name}", getattr(self, name), getattr(self, name) > 1.0, "use a factor above 1")
         check("hb.quadrature", self.quadrature, self.quadrature in QUADRATURES, f"use one of {list(QUADRATURES)}")
 
     def samples(self, H: int) -> int:
