@@ -162,3 +162,22 @@ def test_bad_mdof_input_exits_2_with_one_line_naming_the_key(bad_runs, name):
     lines = err.strip().splitlines()
     assert rc == 2 and len(lines) == 1, (rc, err)
     assert BAD[name][1] in lines[0] and "Traceback" not in err, lines[0]
+
+
+def test_outputs_store_and_plot_the_chosen_dofs():
+    """analysis.outputs: amplitude_<name> per chosen DOF (NLvib 02's x2 beside x1), plotted by name."""
+    from hbcont.plotting.frf import values
+    cfg = hbcont.load_config(EXAMPLES / "mdof_cubic_nlvib02.toml")
+    b = hbcont.trace(cfg, harmonics=3, stability=False)
+    model = hbcont.build_model(cfg)
+    # the first harmonic of x2 from the element coordinates: u1 = x1 - x2 (element 1)
+    c = b.coefficients
+    nb = 7
+    x1 = c[:, 1] - 1j * c[:, 2]
+    x2 = x1 - (c[:, nb + 1] - 1j * c[:, nb + 2])
+    np.testing.assert_allclose(b.arrays["amplitude_x2"], np.abs(x2), rtol=1e-10)
+    np.testing.assert_allclose(b.amplitude, b.arrays["amplitude_x1"], rtol=0)
+    y, label = values(b, "amplitude_x2")
+    assert np.array_equal(y, b.arrays["amplitude_x2"]) and "x2" in label and model.ndof == 2
+    with pytest.raises(ValueError, match="amplitude_x1"):
+        values(b, "amplitude_x3")

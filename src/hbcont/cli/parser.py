@@ -130,7 +130,9 @@ def _file_commands(sub):
     pl = sub.add_parser("plot", help="plot the branches of an HDF5 file")
     pl.add_argument("file")
     pl.add_argument("-o", "--output", required=True, help="figure file (PNG, PDF, SVG)")
-    pl.add_argument("--quantity", choices=QUANTITIES, default="amplitude")
+    pl.add_argument("--quantity", default="amplitude",
+                    help=f"one of {', '.join(QUANTITIES)}, or amplitude_<name> / peak_<name> of an MDOF branch "
+                         "(per DOF of analysis.outputs, per element coordinate u<j>)")
     pl.add_argument("--db", action="store_true", help="decibels (powers re 1e-12 W)")
     pl.add_argument("--branch", action="append", help="only these branches (repeatable)")
 

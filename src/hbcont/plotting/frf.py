@@ -20,6 +20,7 @@ QUANTITIES = {
     "P_a": ("P_a", r"$\langle P_a \rangle$"),
 }
 _POWER = ("P_in", "P_a")
+_PER_DOF = ("amplitude_", "peak_")
 _MDOF_LABELS = {"amplitude": "first-harmonic amplitude of the element coordinate",
                 "peak": "max |element coordinate|"}
 
@@ -31,7 +32,8 @@ def values(branch, quantity: str, db: bool = False) -> tuple[np.ndarray, str]:
     ----------
     branch : Branch
     quantity : str
-        ``"amplitude"``, ``"peak"``, ``"E_k"``, ``"P_in"`` or ``"P_a"`` (:data:`QUANTITIES`).
+        ``"amplitude"``, ``"peak"``, ``"E_k"``, ``"P_in"`` or ``"P_a"`` (:data:`QUANTITIES`), or
+        ``"amplitude_<name>"`` / ``"peak_<name>"`` stored per DOF of an MDOF branch.
     db : bool
         Decibels: powers in dB re 1e-12 W (scaled by ``attrs["power_scale"]``),
         amplitude and peak 20 log10, E_k 10 log10.
@@ -46,12 +48,19 @@ def values(branch, quantity: str, db: bool = False) -> tuple[np.ndarray, str]:
     ValueError
         For an unknown quantity, or one the branch does not store.
     """
-    if quantity not in QUANTITIES:
-        raise ValueError(f"quantity: {quantity!r} is not allowed; use one of {list(QUANTITIES)}")
-    key, label = QUANTITIES[quantity]
-    if branch.attrs.get("model", "ship") != "ship" and quantity in _MDOF_LABELS:
-        label = _MDOF_LABELS[quantity]   # Duffing, 2-DOF: the element coordinate itself, not delta / a
-    y = getattr(branch, key)
+    if quantity.startswith(_PER_DOF):   # MDOF models: amplitude_<name>, peak_<name> (analysis.outputs)
+        stored = sorted(k for k in branch.arrays if k.startswith(_PER_DOF))
+        if quantity not in stored:
+            raise ValueError(f"quantity: {quantity!r} is not stored in branch {branch.name!r}; stored: {stored}")
+        y, label = branch.arrays[quantity], quantity.replace("_", " of ", 1)
+    elif quantity not in QUANTITIES:
+        raise ValueError(f"quantity: {quantity!r} is not allowed; use one of {list(QUANTITIES)}, or "
+                         "amplitude_<name> / peak_<name> of an MDOF branch")
+    else:
+        key, label = QUANTITIES[quantity]
+        if branch.attrs.get("model", "ship") != "ship" and quantity in _MDOF_LABELS:
+            label = _MDOF_LABELS[quantity]   # Duffing, 2-DOF: the element coordinate itself, not delta / a
+        y = getattr(branch, key)
     if y is None:
         raise ValueError(f"quantity: {quantity!r} is not stored in branch {branch.name!r}")
     y = np.asarray(y, dtype=float)
@@ -63,7 +72,8 @@ def values(branch, quantity: str, db: bool = False) -> tuple[np.ndarray, str]:
             label = label + r" [dB re $10^{-12}$ W]"
         else:
             with np.errstate(divide="ignore"):
-                y = 20.0 * np.log10(np.abs(y)) if quantity in ("amplitude", "peak") else 10.0 * np.log10(np.abs(y))
+                y = 20.0 * np.log10(np.abs(y)) if quantity.startswith(("amplitude", "peak")) \
+                    else 10.0 * np.log10(np.abs(y))
             label = label + " [dB]"
     return y, label
 
