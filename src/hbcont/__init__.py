@@ -12,15 +12,19 @@ h5py when called.
 """
 from ._version import __version__  # noqa: E402
 
-from .branch import Branch, Table  # noqa: E402
+from .branch import Branch  # noqa: E402
+from .table import Table  # noqa: E402
 from .config import Config, load_config  # noqa: E402
 from .errors import ConvergenceError, InputError, Termination  # noqa: E402
 from .problem import MDOFSystem, System, build_model, build_system  # noqa: E402
 from .analyses.compare import compare  # noqa: E402
 from .analyses.fold_curves import fold_curves  # noqa: E402
+from .analyses.orbit import orbit, orbits  # noqa: E402
 from .analyses.point import solve  # noqa: E402
 from .analyses.resume import resume  # noqa: E402
 from .analyses.sweep import sweep  # noqa: E402
+from .analyses.landings import landings  # noqa: E402
+from .analyses.period_branches import period_branches  # noqa: E402
 from .analyses.switch import switch  # noqa: E402
 from .analyses.timesim import ramp, timesim  # noqa: E402
 from .analyses.trace import trace  # noqa: E402
@@ -229,4 +233,4 @@ def load_all(path):
 
 __all__ = ["Branch", "Table", "Config", "load_config", "ConvergenceError", "InputError", "Termination", "System",
            "MDOFSystem",
-           "build_model", "build_system", "compare", "switch", "fold_curves", "ramp", "timesim", "resume", "solve", "sweep", "trace", "save", "load", "load_all", "study", "save_study", "load_study", "__version__"]
+           "build_model", "build_system", "compare", "orbit", "orbits", "switch", "landings", "period_branches", "fold_curves", "ramp", "timesim", "resume", "solve", "sweep", "trace", "save", "load", "load_all", "study", "save_study", "load_study", "__version__"]

@@ -59,7 +59,7 @@ class HysteresisAFT:
     >>> from hbcont.models.laws import Jenkins
     >>> q = HysteresisAFT(HarmonicBasis(1), Jenkins(1.0, 10.0))     # never slips: a linear spring
     >>> F, J = q.evaluate(np.array([0.3, 1.0, 0.5]))
-    >>> F.round(12), J.round(12)
+    >>> F.round(12), J.round(12) + 0.0
     (array([0. , 1. , 0.5]), array([[0., 0., 0.],
            [0., 1., 0.],
            [0., 0., 1.]]))

@@ -18,11 +18,11 @@ import h5py
 import numpy as np
 
 from .._version import __version__
-from ..branch import POINT_ARRAYS, Branch, Table, validate_name
+from ..branch import POINT_ARRAYS, Branch, validate_name
 from ..errors import FileFormatError, InputError
+from ..table import TABLES as _TABLES, Table
 
 SCHEMA_VERSION = 1
-_TABLES = ("folds", "bifurcations", "jumps", "cusps")
 _STR = h5py.string_dtype()
 
 

@@ -222,7 +222,7 @@ class Jenkins:
     >>> from hbcont.models.laws import Jenkins
     >>> u = np.cos(2 * np.pi * np.arange(8) / 8)
     >>> Jenkins(1.0, 0.5).force(u).round(3)
-    array([ 0.5  ,  0.207, -0.293, -0.5  , -0.5  , -0.207,  0.293,  0.5  ])
+    array([ 0.5  ,  0.207, -0.5  , -0.5  , -0.5  , -0.207,  0.5  ,  0.5  ])
     """
 
     stiffness: float
