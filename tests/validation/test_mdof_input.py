@@ -181,3 +181,21 @@ def test_outputs_store_and_plot_the_chosen_dofs():
     assert np.array_equal(y, b.arrays["amplitude_x2"]) and "x2" in label and model.ndof == 2
     with pytest.raises(ValueError, match="amplitude_x1"):
         values(b, "amplitude_x3")
+
+
+def test_mdof_system_through_sweep_and_fold_curves_equals_duffing():
+    """The Python route through sweep and fold_curves (force_scale against duffing.force) gives Duffing's results."""
+    own = hbcont.MDOFSystem([[1.0]], [[0.04]], [[1.0]], [{"law": "cubic", "dof": 0, "coefficient": 1.0}], [0.3],
+                            harmonics=1, omega_min=0.5, omega_max=3.0)
+    duff = {"model": "duffing", "duffing": {"damping": 0.04, "cubic": 1.0, "force": 0.3},
+            "analysis": {"harmonics": 1, "omega_min": 0.5, "omega_max": 3.0}}
+    a = hbcont.sweep(own, direction="up", step=0.05, stability=False)
+    b = hbcont.sweep(duff, direction="up", step=0.05, stability=False)
+    same_branch(a, b)
+    fa = hbcont.fold_curves(own, "mdof.force_scale", (0.5, 1.5), seeds=1)
+    fb = hbcont.fold_curves(duff, "duffing.force", (0.15, 0.45), seeds=1)
+    assert len(fa) == len(fb) == 2
+    for x, y in zip(fa, fb):
+        np.testing.assert_allclose(x.omega[[0, -1]], y.omega[[0, -1]], rtol=1e-8)
+        np.testing.assert_allclose(0.3 * np.asarray(x.arrays["param_value"])[[0, -1]],
+                                   np.asarray(y.arrays["param_value"])[[0, -1]], rtol=1e-12)
