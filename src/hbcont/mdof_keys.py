@@ -226,6 +226,10 @@ def _reduction(v):
 class MDOFSection:
     """Validator of the ``[mdof]`` section (the schema entry of ``SECTIONS["mdof"]["mdof"]``)."""
 
+    def __iter__(self):
+        """The keys of ``[mdof]`` (:data:`TOP_KEYS`), as iterating any other key table gives its keys."""
+        return iter(TOP_KEYS)
+
     def validate(self, raw, base: Path):
         """The validated section and the raw table to keep.
 
