@@ -30,6 +30,8 @@ import numpy as np
 from ..errors import InputError
 from ..options import HBOptions
 from .basis import HarmonicBasis
+from ..models.nonlinear import PowerLaw
+from .polynomial_force import PiecewisePolynomialForce, is_even_integer
 from .breakpoints import BreakpointQuadrature
 from .hysteresis import HysteresisAFT
 from .zero_crossing import ZeroCrossingQuadrature
@@ -296,12 +298,15 @@ def make_quadrature(basis: HarmonicBasis, law, options: HBOptions = HBOptions())
     """The quadrature for ``law`` chosen by ``options.quadrature``.
 
     ``"auto"``: exact for linear laws (degree 1), the minimal uniform AFT for other
-    polynomial laws, zero-crossing Gauss–Jacobi for other power laws; ``"uniform"`` forces the
-    N-point AFT, ``"zero-crossing"`` the piecewise quadrature.  The other laws name their
-    quadrature (``law.quadrature``, :mod:`hbcont.models.laws`): ``"breakpoints"`` (a gap:
-    Gauss–Legendre between the crossings of its breakpoints; the N-point AFT with
-    ``"uniform"``), ``"uniform"`` (regularised friction, user laws) and ``"hysteretic"``
-    (the Jenkins element, always marched on its own grid).
+    polynomial laws, the closed form between the zero crossings for power laws with an
+    even integer exponent (:class:`~hbcont.hb.polynomial_force.PiecewisePolynomialForce`,
+    exact to rounding), zero-crossing Gauss–Jacobi otherwise; ``"uniform"`` forces the
+    N-point AFT, ``"zero-crossing"`` the piecewise quadrature, ``"closed-form"`` the
+    closed form (even integer exponents only).
+    The other laws name their quadrature (``law.quadrature``, :mod:`hbcont.models.laws`):
+    ``"breakpoints"`` (a gap: Gauss–Legendre between the crossings of its breakpoints; the
+    N-point AFT with ``"uniform"``), ``"uniform"`` (regularised friction, user laws) and
+    ``"hysteretic"`` (the Jenkins element, always marched on its own grid).
 
     Parameters
     ----------
@@ -315,13 +320,15 @@ def make_quadrature(basis: HarmonicBasis, law, options: HBOptions = HBOptions())
 
     Returns
     -------
-    LinearLaw, UniformAFT, ZeroCrossingQuadrature, BreakpointQuadrature or HysteresisAFT
+    LinearLaw, UniformAFT, PiecewisePolynomialForce, ZeroCrossingQuadrature, BreakpointQuadrature or
+    HysteresisAFT
         All with the methods of :class:`hbcont._typing.Quadrature`.
 
     Raises
     ------
     InputError
-        For an unknown ``options.quadrature``.
+        For an unknown ``options.quadrature``, or ``"closed-form"`` for a law that is not a
+        power law with an even integer exponent.
 
     Examples
     --------
@@ -349,6 +356,12 @@ def make_quadrature(basis: HarmonicBasis, law, options: HBOptions = HBOptions())
         return UniformAFT(basis, law, minimal=False)
     if method == "auto" and law.smooth:
         return UniformAFT(basis, law)
+    closed = isinstance(law, PowerLaw) and is_even_integer(law.exponent)
+    if method == "closed-form" or (method == "auto" and closed):
+        if not closed:
+            raise InputError("quadrature", method, "the closed form needs a power law with an even integer "
+                             "exponent; use 'auto' or 'zero-crossing'")
+        return PiecewisePolynomialForce(basis, law, options)
     if method in ("auto", "zero-crossing"):
         return ZeroCrossingQuadrature(basis, law, options)
-    raise InputError("quadrature", method, "use 'auto', 'uniform' or 'zero-crossing'")
+    raise InputError("quadrature", method, "use 'auto', 'uniform', 'zero-crossing' or 'closed-form'")

@@ -41,6 +41,15 @@ class PeriodicLinearSystem:
         False when the coefficients jump by amounts that a truncated Fourier series cannot
         represent (the reset of a slipping Jenkins element, :mod:`hbcont.hb.mdof_variational`):
         ``StabilityOptions.method = "auto"`` then takes the monodromy (default True).
+    hull : CondensedHull, optional
+        For a system whose nonlinear forces act on one coordinate of a linear structure (the
+        ship's isolator): the structure's receptance at that coordinate
+        (:class:`hbcont.hb.condensed_hull.CondensedHull`), so that stability can be computed
+        through it with every mode (:mod:`hbcont.stability.condensed`).  Then term 0 of
+        ``h`` is the stiffness on the coordinate and term 1 the damping on its velocity.
+    hull_groups : int
+        The first ``hull_groups`` groups of ``hull`` are reported (the modes of the state, as
+        kept by the mode cutoff).
     """
 
     A0: np.ndarray
@@ -50,6 +59,8 @@ class PeriodicLinearSystem:
     Omega: float
     exact: object = field(default=None, compare=False, repr=False)
     hill_resolves: bool = field(default=True, compare=False)
+    hull: object = field(default=None, compare=False, repr=False)
+    hull_groups: int = 0
 
     @property
     def n(self) -> int:
