@@ -58,9 +58,9 @@ class PeriodicLinearSystem:
     h: np.ndarray
     Omega: float
     exact: object = field(default=None, compare=False, repr=False)
-    hill_resolves: bool = field(default=True, compare=False)
     hull: object = field(default=None, compare=False, repr=False)
     hull_groups: int = 0
+    hill_resolves: bool = field(default=True, compare=False)
 
     @property
     def n(self) -> int:
