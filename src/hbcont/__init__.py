@@ -17,7 +17,7 @@ from .table import Table  # noqa: E402
 from .config import Config, load_config  # noqa: E402
 from .errors import ConvergenceError, InputError, Termination  # noqa: E402
 from .progress import Progress  # noqa: E402
-from .problem import System, build_model, build_system  # noqa: E402
+from .problem import MDOFSystem, System, build_model, build_system  # noqa: E402
 from .analyses.compare import compare  # noqa: E402
 from .analyses.fold_curves import fold_curves  # noqa: E402
 from .analyses.orbit import orbit, orbits  # noqa: E402
@@ -239,4 +239,5 @@ def load_all(path):
 
 
 __all__ = ["Branch", "Table", "Config", "load_config", "ConvergenceError", "InputError", "Termination", "Progress", "System",
+           "MDOFSystem",
            "build_model", "build_system", "compare", "orbit", "orbits", "switch", "landings", "period_branches", "fold_curves", "ramp", "timesim", "resume", "solve", "sweep", "trace", "save", "load", "load_all", "study", "save_study", "load_study", "__version__"]

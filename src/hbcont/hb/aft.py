@@ -18,6 +18,10 @@ methods (:class:`hbcont._typing.Quadrature`): ``evaluate(x, jacobian)``,
   laws: for ``u|u|^(e-1)`` the error falls like N^-(e+1).
 * :class:`~hbcont.hb.zero_crossing.ZeroCrossingQuadrature` integrates power laws
   piecewise between the zero crossings of ``u`` (Gauss–Jacobi, finite Jacobian for e < 1).
+* :class:`~hbcont.hb.breakpoints.BreakpointQuadrature` integrates piecewise-smooth laws
+  (a gap) between the crossings of their breakpoints (Gauss–Legendre).
+* :class:`~hbcont.hb.hysteresis.HysteresisAFT` marches a law with memory (the Jenkins
+  element) around the sampled period.
 """
 from __future__ import annotations
 
@@ -29,6 +33,8 @@ from .basis import HarmonicBasis
 from ..models.nonlinear import PowerLaw
 from .polynomial_force import PiecewisePolynomialForce, is_even_integer
 from .graded import GradedZeroCrossingQuadrature
+from .breakpoints import BreakpointQuadrature
+from .hysteresis import HysteresisAFT
 from .zero_crossing import ZeroCrossingQuadrature
 
 
@@ -300,6 +306,10 @@ def make_quadrature(basis: HarmonicBasis, law, options: HBOptions = HBOptions())
     Gauss–Jacobi otherwise; ``"uniform"`` forces the N-point AFT, ``"zero-crossing"`` the
     plain piecewise quadrature, ``"closed-form"`` the closed form (even integer exponents
     only), ``"graded"`` the graded one for every non-polynomial law.
+    The other laws name their quadrature (``law.quadrature``, :mod:`hbcont.models.laws`):
+    ``"breakpoints"`` (a gap: Gauss–Legendre between the crossings of its breakpoints; the
+    N-point AFT with ``"uniform"``), ``"uniform"`` (regularised friction, user laws) and
+    ``"hysteretic"`` (the Jenkins element, always marched on its own grid).
 
     Parameters
     ----------
@@ -313,7 +323,8 @@ def make_quadrature(basis: HarmonicBasis, law, options: HBOptions = HBOptions())
 
     Returns
     -------
-    LinearLaw, UniformAFT, PiecewisePolynomialForce, ZeroCrossingQuadrature or GradedZeroCrossingQuadrature
+    LinearLaw, UniformAFT, PiecewisePolynomialForce, ZeroCrossingQuadrature, GradedZeroCrossingQuadrature,
+    BreakpointQuadrature or HysteresisAFT
         All with the methods of :class:`hbcont._typing.Quadrature`.
 
     Raises
@@ -335,6 +346,13 @@ def make_quadrature(basis: HarmonicBasis, law, options: HBOptions = HBOptions())
     ('GradedZeroCrossingQuadrature', True)
     """
     method = options.quadrature
+    kind = law.quadrature
+    if kind == "hysteretic":
+        return HysteresisAFT(basis, law, options)
+    if kind == "uniform" or (kind == "breakpoints" and method == "uniform"):
+        return UniformAFT(basis, law, minimal=False)
+    if kind == "breakpoints":
+        return BreakpointQuadrature(basis, law, options)
     adaptive = method in ("auto", "graded")
     if adaptive and law.degree == 1:
         return LinearLaw(basis, law)

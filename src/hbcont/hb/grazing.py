@@ -152,11 +152,11 @@ def element_monitors(basis, elements, nb: int, period: int) -> list:
     for j, (disp, vel) in enumerate(elements):
         sl = slice(j * nb, (j + 1) * nb)
         for q in disp:
-            if not q.finite_slope:
+            if not q.law.bounded_slope:
                 out.append(LawMonitor(f"power law (e = {q.law.exponent:g}) on coordinate {j}", q,
                                       lambda x, lam, sl=sl: np.asarray(x, float)[sl]))
         for q in vel:
-            if not q.finite_slope:
+            if not q.law.bounded_slope:
                 out.append(LawMonitor(f"power law (e = {q.law.exponent:g}) on the velocity of coordinate {j}", q,
                                       lambda x, lam, sl=sl: lam / period * (basis.D @ np.asarray(x, float)[sl])))
     return out

@@ -23,7 +23,7 @@ from ..options import HBOptions
 from .aft import make_quadrature
 from .basis import HarmonicBasis, check_period
 from .mdof_linear import CondensedReceptance, apply_harmonic
-from .mdof_starts import amplitude_scan_starts
+from .mdof_starts import amplitude_scan_starts, force_ramp_starts, stiffened_start
 from .grazing import element_monitors, grazing_notes
 from .mdof_variational import MDOFVariational
 
@@ -239,17 +239,14 @@ class MDOFHarmonicBalance:
         return self.linear.at(Omega)[2].copy()
 
     def candidate_starts(self, Omega):
-        """Start values: the linear response, then (one element coordinate only) every
-        first-harmonic solution found by an amplitude scan.
+        """Start values: the linear response, the stiffened linear response (every element replaced by
+        its slope at zero, :func:`~hbcont.hb.mdof_starts.stiffened_start`, when one is nonzero), then
+        (one element coordinate only) every first-harmonic solution found by an amplitude scan.
 
-        For a trial amplitude A the first harmonic of the element force is
-        N(A) A (a describing function, computed by the quadrature), so the
-        condensed first-harmonic equation is linear in U: U = u_f / (1 + G_1 N(A));
-        the solutions are the roots of |U(A)| - A on a log grid of A
-        (:func:`~hbcont.solvers.scan.scan_roots`).  A generator: the scan runs only if
-        the linear start is not enough.  The grid has ``options.scan_per_decade``
-        points per decade over ``options.scan_decades`` decades, a third of them
-        below the linear response.
+        The scan: for a trial amplitude A the first harmonic of the element force is N(A) A,
+        so U = u_f / (1 + G_1 N(A)); the roots of |U(A)| - A on a log grid of A (``options.
+        scan_per_decade`` per decade over ``options.scan_decades`` decades).  Last a force ramp
+        (:func:`~hbcont.hb.mdof_starts.force_ramp_starts`).  Each runs only if those before fail.
 
         Parameters
         ----------
@@ -261,7 +258,11 @@ class MDOFHarmonicBalance:
         (m (2H+1),) array
         """
         yield self.initial_guess(Omega)
+        stiff = stiffened_start(self, Omega)
+        if stiff is not None:
+            yield stiff
         yield from amplitude_scan_starts(self, Omega)
+        yield from force_ramp_starts(self, Omega)
 
     def variational_system(self, x, Omega, m_max: int | None = None, mode_cutoff: float | None = None):
         """Linearised equations of motion about the orbit x; state ``[y, y']`` (:mod:`hbcont.hb.mdof_variational`).
@@ -275,13 +276,13 @@ class MDOFHarmonicBalance:
         m_max : int, optional
             Highest harmonic of the periodic coefficients (default 2H).
         mode_cutoff : float, optional
-            Accepted for the common protocol and ignored (every DOF is a state).
+            Drop modes off the element DOFs above ``mode_cutoff (H + 1) Omega / n`` (:mod:`hbcont.hb.mdof_interior`).
 
         Returns
         -------
         PeriodicLinearSystem
         """
-        return self._variational.system(x, Omega, m_max)
+        return self._variational.system(x, Omega, m_max, mode_cutoff)
 
     def variational_systems(self, xs, Omegas, m_max: int | None = None, mode_cutoff: float | None = None) -> list:
         """:meth:`variational_system` of many orbits, the derivative harmonics computed for all at once.
@@ -292,13 +293,13 @@ class MDOFHarmonicBalance:
         Omegas : sequence of float
         m_max : int, optional
         mode_cutoff : float, optional
-            Ignored.
+            As for :meth:`variational_system`.
 
         Returns
         -------
         list of PeriodicLinearSystem
         """
-        return self._variational.systems(xs, Omegas, m_max)
+        return self._variational.systems(xs, Omegas, m_max, mode_cutoff)
 
     def grazing(self, x, Omega) -> list:
         """Notes on the element laws with exponent < 1 grazing zero at x (:func:`~hbcont.hb.grazing.grazing_notes`).

@@ -1,4 +1,8 @@
-"""The fresh starts of a one-coordinate MDOF residual beyond the linear response: an amplitude scan.
+"""The fresh starts of an MDOF residual beyond the linear response: the stiffened linear response, an amplitude scan, a force ramp.
+
+The linear response ignores the elements; where an element is stiff at small amplitude (a
+stuck Jenkins element, a closed contact, a linear spring written as a law) the response with
+every element replaced by its slope at u = 0 is the better start (:func:`stiffened_start`).
 
 For a trial amplitude A of ``x = A cos(theta)`` at the forcing harmonic the first harmonic of the
 element force is N(A) A (a describing function, computed by the residual's quadratures), so the
@@ -9,6 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..options import NewtonOptions
+from ..solvers.newton import newton
 from ..solvers.scan import scan_roots
 
 
@@ -62,3 +68,89 @@ def amplitude_scan_starts(residual, Omega):
         x = np.zeros(residual.n_unknowns)
         x[2 * n - 1], x[2 * n] = U.real, -U.imag
         yield x
+
+
+def stiffened_start(residual, Omega):
+    """The forced response with every element replaced by its slope at u = 0, or None when no slope is nonzero.
+
+    At the forcing harmonic ``(I + G_n diag(k_j + i w c_j)) U = u_f`` (k_j, c_j the summed
+    slopes at zero of the displacement and velocity laws on coordinate j, w = Omega).
+    Unbounded slopes (exponents below 1) are left out.
+
+    Parameters
+    ----------
+    residual : MDOFHarmonicBalance
+    Omega : float
+        Forcing frequency.
+
+    Returns
+    -------
+    (m (2H+1),) array or None
+    """
+    def slope(quads):
+        values = [float(q.pointwise_derivative(np.zeros(1))[0]) for q in quads]
+        return sum(v for v in values if np.isfinite(v))
+
+    kd = np.array([slope(d) for d, _ in residual.elements])
+    kv = np.array([slope(v) for _, v in residual.elements])
+    n = residual.period
+    if not (np.any(kd) or np.any(kv)) or residual.harmonics < n:
+        return None
+    G, _, e, _, _ = residual.linear.at(Omega)
+    idx = np.arange(residual.m) * residual.nb
+    uf = e[idx + 2 * n - 1] - 1j * e[idx + 2 * n]
+    U = np.linalg.solve(np.eye(residual.m) + G[n] * (kd + 1j * Omega * kv)[None, :], uf)
+    x = np.zeros(residual.n_unknowns)
+    x[idx + 2 * n - 1], x[idx + 2 * n] = U.real, -U.imag
+    return x
+
+
+def force_ramp_starts(residual, Omega):
+    """The solution at Omega reached by ramping the force up from a small fraction (a homotopy; a generator).
+
+    Solves ``R(x) + (1 - s) e = 0`` (``R = x - e + G F(x)``, e the linear response, so the
+    force is ``s f``) by Newton for ``s = s_0, s_0 g, s_0 g^2, ... , 1``, each solve started
+    from the previous solution scaled by the ratio of the fractions; a failed solve takes
+    ``g <- sqrt(g)`` from the last solution, and the ramp gives up below
+    ``options.ramp_min_growth``.  At ``s_0 = options.ramp_first`` the response is nearly linear
+    (a closed gap, a stuck friction element: the stiffened start), which is what makes a start
+    far inside a strongly nonlinear regime reachable.  Assumes no fold in s at this Omega.
+
+    Parameters
+    ----------
+    residual : MDOFHarmonicBalance
+    Omega : float
+        Forcing frequency.
+
+    Yields
+    -------
+    (m (2H+1),) array
+        The converged solution of the full force; nothing when the ramp gave up.
+    """
+    o = residual.options
+    e = residual.initial_guess(Omega)
+    if not np.any(e):
+        return
+    stiff = stiffened_start(residual, Omega)
+    s, g = o.ramp_first, o.ramp_growth
+    x, s_ok, x_ok = s * (e if stiff is None else stiff), None, None
+    while g >= o.ramp_min_growth:
+        fraction = s
+        sol = newton(lambda z: _shifted(residual.linearize(z, Omega, False), (1.0 - fraction) * e), x, NewtonOptions())
+        if sol.converged:
+            if s == 1.0:
+                yield sol.x
+                return
+            s_ok, x_ok = s, sol.x
+        elif s_ok is None:
+            return
+        else:
+            g = np.sqrt(g)
+        s = min(1.0, s_ok * g)
+        x = x_ok * (s / s_ok)
+
+
+def _shifted(linearization, shift):
+    """``(R + shift, J)`` of a ``(R, J, dR)`` linearization."""
+    r, J, _ = linearization
+    return r + shift, J

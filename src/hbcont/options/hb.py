@@ -102,6 +102,22 @@ class HBOptions(_Options):
     graded_same_zero : float
         A complex zero closer than this to the real axis and to a real zero crossing is that
         crossing (default 1e-6).
+    hysteresis_samples : int
+        N of the grid on which a hysteretic law (the Jenkins element) is marched
+        (:mod:`hbcont.hb.hysteresis`); 0 (default) takes
+        ``max(min_hysteresis_samples, hysteresis_per_coefficient (2H+1))``.
+    min_hysteresis_samples, hysteresis_per_coefficient : int
+        See ``hysteresis_samples`` (defaults 1024 and 32: the stick-slip transitions fall
+        between samples, so the error falls like N^-2, about 1e-5 relative at N = 1024).
+    hysteresis_reset : float
+        In the variational equations, the perturbation of a slipping Jenkins element's force
+        decays at this rate times the fastest harmonic of the coefficients (default 4: the
+        jump to zero at the start of slip, :mod:`hbcont.hb.mdof_variational`).
+    ramp_first, ramp_growth, ramp_min_growth : float
+        The force-ramp start of MDOF models (:func:`hbcont.hb.mdof_starts.force_ramp_start`):
+        the first fraction of the force (default 1e-3), the factor between fractions
+        (default 4, square-rooted after a failed solve) and the factor below which the
+        ramp gives up (default 1.001).
     """
 
     time_samples: int = 0
@@ -135,20 +151,32 @@ class HBOptions(_Options):
     graded_grid_scale: float = 40.0
     graded_coefficient_floor: float = 1e-14
     graded_same_zero: float = 1e-6
+    hysteresis_samples: int = 0
+    min_hysteresis_samples: int = 1024
+    hysteresis_per_coefficient: int = 32
+    hysteresis_reset: float = 4.0
+    ramp_first: float = 1e-3
+    ramp_growth: float = 4.0
+    ramp_min_growth: float = 1.001
 
     def __post_init__(self):
         count("hb.time_samples", self.time_samples, 0)
         count("hb.nodes", self.nodes, 0)
+        count("hb.hysteresis_samples", self.hysteresis_samples, 0)
         for name in ("min_time_samples", "samples_per_coefficient", "min_nodes", "nodes_per_harmonic",
                      "zero_iterations", "closed_form_polish", "grazing_samples", "scan_per_decade",
-                     "peak_samples_per_harmonic", "peak_newton", "graded_panel_nodes"):
+                     "peak_samples_per_harmonic", "peak_newton", "graded_panel_nodes", "min_hysteresis_samples",
+                     "hysteresis_per_coefficient"):
             count(f"hb.{name}", getattr(self, name), 1)
         for name in ("zero_step", "closed_form_zero_tol", "slope_floor", "grazing_threshold", "scan_decades",
                      "graded_estimate_tol", "graded_estimate_tol2", "graded_target", "graded_trigger",
                      "graded_trigger_zero", "graded_strip", "graded_min_scale", "graded_triple_scale",
-                     "graded_grid_scale", "graded_coefficient_floor", "graded_same_zero"):
+                     "graded_grid_scale", "graded_coefficient_floor", "graded_same_zero", "hysteresis_reset",
+                     "ramp_first"):
             positive(f"hb.{name}", getattr(self, name))
         check("hb.graded_ratio", self.graded_ratio, self.graded_ratio > 1.0, "use a grading factor > 1")
+        for name in ("ramp_growth", "ramp_min_growth"):
+            check(f"hb.{name}", getattr(self, name), getattr(self, name) > 1.0, "use a factor above 1")
         check("hb.quadrature", self.quadrature, self.quadrature in QUADRATURES, f"use one of {list(QUADRATURES)}")
 
     def samples(self, H: int) -> int:
@@ -187,3 +215,20 @@ class HBOptions(_Options):
             ``nodes`` if set, else ``max(min_nodes, nodes_per_harmonic H)``.
         """
         return self.nodes or max(self.min_nodes, self.nodes_per_harmonic * H)
+
+    def hysteresis_samples_for(self, H: int) -> int:
+        """The grid size of a hysteretic law for H harmonics.
+
+        Parameters
+        ----------
+        H : int
+            Number of harmonics.
+
+        Returns
+        -------
+        int
+            ``hysteresis_samples`` if set, else
+            ``max(min_hysteresis_samples, hysteresis_per_coefficient (2H+1))``.
+        """
+        return self.hysteresis_samples or max(self.min_hysteresis_samples,
+                                              self.hysteresis_per_coefficient * (2 * H + 1))

@@ -112,16 +112,17 @@ class _Stop:
 
 
 class _Crossing:
-    """Terminal solve_ivp event ``g @ y = 0`` in one direction."""
+    """Terminal solve_ivp event ``g @ y = b`` in one direction."""
 
     terminal = True
 
-    def __init__(self, g: np.ndarray, direction: float):
+    def __init__(self, g: np.ndarray, direction: float, offset: float = 0.0):
         self.g = g
         self.direction = float(direction)
+        self.offset = float(offset)
 
     def __call__(self, t, y):
-        return float(self.g @ y)
+        return float(self.g @ y) - self.offset
 
 
 @dataclass
@@ -186,11 +187,12 @@ class Integration:
         return out
 
 
-def _kink_events(G, fun, t, s, fired, skip):
+def _kink_events(G, fun, t, s, fired, skip, offsets=None):
     """One event per kink, looking for its next zero crossing (away from its current side)."""
     if not len(G):
         return [], []
-    g0 = G @ s
+    b = np.zeros(len(G)) if offsets is None else offsets
+    g0 = G @ s - b
     dg0 = G @ fun(t, s)
     events, index = [], []
     for j in range(len(G)):
@@ -199,15 +201,15 @@ def _kink_events(G, fun, t, s, fired, skip):
         # right after a crossing (or exactly at zero) the side is where the argument is heading
         side = np.sign(dg0[j]) if (j == fired or g0[j] == 0.0) else np.sign(g0[j])
         if side != 0.0:
-            events.append(_Crossing(G[j], -side))
+            events.append(_Crossing(G[j], -side, b[j]))
             index.append(j)
     return events, index
 
 
 def integrate(fun, t_span, s0, settings: dict, *, kinks=None, t_eval=None, first_step=None,
               max_segments: int = MAX_SEGMENTS, dense: bool = False, carry_step: bool = True,
-              should_stop=None) -> Integration:
-    """solve_ivp over ``t_span``, restarted at every zero crossing of ``kinks @ s``.
+              should_stop=None, kink_offsets=None) -> Integration:
+    """solve_ivp over ``t_span``, restarted at every zero crossing of ``kinks @ s - kink_offsets``.
 
     Parameters
     ----------
@@ -232,6 +234,9 @@ def integrate(fun, t_span, s0, settings: dict, *, kinks=None, t_eval=None, first
         Polled at every integrator step (a terminal event that does not change the steps);
         when it returns True the integration ends there: ``success`` False, ``stopped`` True,
         the samples reached so far kept.
+    kink_offsets : (k,) array, optional
+        The values b of ``g @ s = b`` at which each kink lies (``ode.kink_offsets``; default 0:
+        zero crossings; a gap at u = g has its kink at b = g).
 
     Returns
     -------
@@ -240,12 +245,13 @@ def integrate(fun, t_span, s0, settings: dict, *, kinks=None, t_eval=None, first
     t, t_end = float(t_span[0]), float(t_span[1])
     s = np.array(s0, dtype=float)
     G = np.zeros((0, s.size)) if kinks is None else np.asarray(kinks, dtype=float)
+    offsets = None if kink_offsets is None or not len(G) else np.asarray(kink_offsets, dtype=float).reshape(len(G))
     te = None if t_eval is None else np.asarray(t_eval, dtype=float)
     tiny = EVENT_EPS * np.finfo(float).eps * max(1.0, abs(t_end))
     amp, pieces, dense_pieces, nfev, fired, skip, last = np.abs(s), [], [], 0, None, set(), first_step
     stop = None
     for seg in range(1, max_segments + 1):
-        events, index = _kink_events(G, fun, t, s, fired, skip)
+        events, index = _kink_events(G, fun, t, s, fired, skip, offsets)
         if should_stop is not None:
             if should_stop():
                 return _stopped(t, s, pieces, te, amp, nfev, seg, last, dense_pieces)
