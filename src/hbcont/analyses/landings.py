@@ -29,7 +29,7 @@ from ..problem import build_model, build_system
 from ..table import Table
 from ..timedomain import SteadyStateStatus, state_from_hb, steady_state
 from ._common import check_option_types, continuation_options
-from ._orbits import OrbitContext, minimal_period, on_branch, sampled_orbit, trace_through
+from ._orbits import OrbitContext, corrected, minimal_period, on_branch, sampled_orbit, trace_through
 from .trace import trace
 
 
