@@ -20,7 +20,11 @@ class LandingOptions(_Options):
         The special points landed from (default fold, neimark-sacker, period-doubling).
     offset : float
         The run is at ``Omega = Omega_b (1 +- offset)`` just past the point: beyond a fold (where
-        the branch no longer exists), into the unstable side of a NS or PD point (default 5e-3).
+        the branch no longer exists), into the unstable side of a NS or PD point (default 1e-3).
+        A slow sweep leaves the branch at the fold itself, so the run should start as close to it
+        as the transient's length allows: on the paper's ship the jump from the fold at
+        Omega = 1.12492 lands on a period-3 orbit from 1e-3 past it and on the lower period-1
+        branch from 5e-3 past it (docs/subharmonics.md); the basin boundary lies in between.
     kick : float
         Off an unstable orbit (NS, PD) the run starts this far from it, relative to the state's
         largest component, along the first displacement (default 1e-3).
@@ -54,7 +58,7 @@ class LandingOptions(_Options):
     """
 
     kinds: tuple = LANDING_KINDS
-    offset: float = 5e-3
+    offset: float = 1e-3
     kick: float = 1e-3
     max_periods: int = 4000
     tol: float = 1e-6
