@@ -66,6 +66,8 @@ stability = false
 "isolator.damping" = [2000.0, 2500.0, 3000.0]
 [ship]
 elastic_modes = 0
+[analysis]
+harmonics = 5          # a few seconds per case: long enough to be killed in the middle of one
 """
 
 
@@ -170,7 +172,7 @@ def _kill_a_worker_mid_case(c, client, stop: threading.Event, killed: dict):
     while time.monotonic() < deadline and not stop.is_set():
         busy = [w for w, keys in client.processing().items() if keys]
         if busy:
-            time.sleep(1.0)                      # well inside the case (each takes seconds)
+            time.sleep(0.3)                      # inside the case (each takes seconds)
             busy = [w for w, keys in client.processing().items() if keys]
             pids = _worker_pids(c)
             if busy and busy[0] in pids:
