@@ -42,8 +42,10 @@ def runs(tmp_path_factory):
         "switch-not-a-branch-point": (["switch", str(traced), "--at", "5", "-o", str(root / "e.h5")], "at"),
         "switch-at-not-an-integer": (["switch", str(traced), "--at", "1.5", "-o", str(root / "f.h5")], "--at"),
         "landings-without-output": (["landings", d], "-o"),
-        "landings": (["landings", d, "--harmonics", "1", "-o", str(root / "landed.h5")], None),
-        "compare": (["compare", d, "--harmonics", "1", "--step", "0.05", "--landings", "-o", str(root / "compared.h5"),
+        # H = 3: at H = 1 the upper fold lies further than LandingOptions.offset from the true one, and
+        # the run past it stays on the (true) upper orbit, which the H = 1 balance does not have there
+        "landings": (["landings", d, "--harmonics", "3", "-o", str(root / "landed.h5")], None),
+        "compare": (["compare", d, "--harmonics", "3", "--step", "0.05", "--landings", "-o", str(root / "compared.h5"),
                      "--figure", str(root / "compared.png")], None),
     }
     with ThreadPoolExecutor(max_workers=4) as ex:

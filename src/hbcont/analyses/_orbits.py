@@ -119,9 +119,10 @@ def sampled_orbit(ctx: OrbitContext, state, omega: float, periods: int, samples:
 
     Returns
     -------
-    (coefficients, output) or None
+    (coefficients, output, end) or None
         ``coefficients`` in ``m H`` harmonics of Omega / m (``None`` when the integration failed);
-        ``output`` the sampled analysed coordinates, (k, m samples).
+        ``output`` the sampled analysed coordinates, (k, m samples); ``end`` the state after the
+        m periods.
     """
     ode = as_ode(ctx.model)
     P = 2.0 * np.pi / omega
@@ -133,7 +134,7 @@ def sampled_orbit(ctx: OrbitContext, state, omega: float, periods: int, samples:
         return None
     out = ode.output(run.samples[:, :-1])
     H = ctx.period_config(periods).analysis["harmonics"] if harmonics is None else harmonics
-    return fourier_coefficients(out, H).ravel(), out
+    return fourier_coefficients(out, H).ravel(), out, run.samples[:, -1]
 
 
 def corrected(ctx: OrbitContext, system, coefficients, omega: float):
@@ -162,9 +163,9 @@ def minimal_period(ctx: OrbitContext, state, omega: float, order: int, integrato
     """The true period of a time-domain orbit that repeats after ``order`` forcing periods, and its HB solution.
 
     The divisors d of ``order`` are tried from the smallest: the orbit through ``state`` is
-    sampled over d periods (:func:`sampled_orbit`) and corrected by Newton onto the period-d
-    harmonic balance (:func:`corrected`); the first d whose solution lies within
-    ``LandingOptions.period_rtol`` of the sample (relative to its largest coefficient) is the
+    integrated over d periods (:func:`sampled_orbit`); the first d after which the state returns
+    to within ``LandingOptions.period_rtol`` of its start (relative to its largest component), and
+    whose samples Newton corrects onto the period-d harmonic balance (:func:`corrected`), is the
     period.
 
     Parameters
@@ -188,10 +189,11 @@ def minimal_period(ctx: OrbitContext, state, omega: float, order: int, integrato
         got = sampled_orbit(ctx, state, omega, d, integrator.samples, integrator)
         if got is None:
             return order, None
-        system = ctx.period_system(d)
-        x = corrected(ctx, system, got[0], omega)
-        if x is not None and np.max(np.abs(system.coefficients(x) - got[0])) \
-                <= ctx.options.period_rtol * np.max(np.abs(got[0])):
+        scale = max(float(np.max(np.abs(state))), np.finfo(float).tiny)
+        if np.max(np.abs(got[2] - state)) > ctx.options.period_rtol * scale:
+            continue                               # the orbit does not close after d periods
+        x = corrected(ctx, ctx.period_system(d), got[0], omega)
+        if x is not None:
             return d, x
     return order, None
 

@@ -42,10 +42,10 @@ class LandingOptions(_Options):
         branch's at that Omega, relative to their largest (default 1e-4).
     period_rtol : float
         A time-domain orbit that repeats after m periods has the period d (the smallest divisor of m)
-        whose harmonic balance, started from the orbit sampled over d periods, converges to within
-        this of the sample, relative to its largest coefficient (default 1e-2: far below the
-        distance between different orbits, above the truncation error).  With a loose ``tol`` a
-        slowly decaying transient can make m a multiple of the true period.
+        after which its state returns to within this of its start, relative to its largest
+        component (default 1e-2: far below the distance between the points of a period-m orbit d
+        periods apart, above a slowly decaying transient).  With a loose ``tol`` such a transient
+        can make m a multiple of the true period.
     window_periods : int
         Periods sampled after ``max_periods`` to tell a quasi-periodic response (default 64) ...
     window_samples : int
