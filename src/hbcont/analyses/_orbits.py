@@ -164,9 +164,9 @@ def minimal_period(ctx: OrbitContext, state, omega: float, order: int, integrato
 
     The divisors d of ``order`` are tried from the smallest: the orbit through ``state`` is
     integrated over d periods (:func:`sampled_orbit`); the first d after which the state returns
-    to within ``LandingOptions.period_rtol`` of its start (relative to its largest component), and
-    whose samples Newton corrects onto the period-d harmonic balance (:func:`corrected`), is the
-    period.
+    to within ``LandingOptions.period_rtol`` of its start (relative to its largest component) is
+    the period, and its samples are corrected by Newton onto the period-d harmonic balance
+    (:func:`corrected`).
 
     Parameters
     ----------
@@ -181,9 +181,9 @@ def minimal_period(ctx: OrbitContext, state, omega: float, order: int, integrato
 
     Returns
     -------
-    (d, x) or (order, None)
-        The period and the solution of ``ctx.period_system(d)``; ``(order, None)`` when no divisor's
-        harmonic balance reproduces the orbit.
+    (d, x)
+        The period and the solution of ``ctx.period_system(d)`` (None when Newton does not converge
+        from the samples); ``(order, None)`` when an integration fails or no divisor closes.
     """
     for d in [k for k in range(1, order + 1) if order % k == 0]:
         got = sampled_orbit(ctx, state, omega, d, integrator.samples, integrator)
@@ -192,9 +192,7 @@ def minimal_period(ctx: OrbitContext, state, omega: float, order: int, integrato
         scale = max(float(np.max(np.abs(state))), np.finfo(float).tiny)
         if np.max(np.abs(got[2] - state)) > ctx.options.period_rtol * scale:
             continue                               # the orbit does not close after d periods
-        x = corrected(ctx, ctx.period_system(d), got[0], omega)
-        if x is not None:
-            return d, x
+        return d, corrected(ctx, ctx.period_system(d), got[0], omega)
     return order, None
 
 
